@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.25)
+project(tetpress VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TETPRESS_BUILD_TESTS "Build the GoogleTest runners" ON)
+option(TETPRESS_BUILD_BENCH "Build the benchmarks (needs Google Benchmark; CGAL optional)" ON)
+option(TETPRESS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(TETPRESS_WERROR "Treat warnings as errors" ON)
+set(TETPRESS_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "The shared test models (../shared/data)")
+
+find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings and sanitizers for every target of this project (not for dependencies).
+add_library(tetpress_flags INTERFACE)
+target_compile_options(tetpress_flags INTERFACE -Wall -Wextra -Wshadow -Wpedantic)
+if(TETPRESS_WERROR)
+  target_compile_options(tetpress_flags INTERFACE -Werror)
+endif()
+if(TETPRESS_SANITIZE)
+  target_compile_options(tetpress_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                  -fno-sanitize-recover=all)
+  target_link_options(tetpress_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# tetpress_stage(NAME SOURCES... [DEPS targets...]): one static library per pipeline stage.
+function(tetpress_stage name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(tetpress_${name} STATIC ${ARG_SOURCES})
+  target_include_directories(tetpress_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                              PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(tetpress_${name} PUBLIC tetpress_flags ${ARG_DEPS})
+endfunction()
+
+add_subdirectory(src)
+
+# The library: every stage in one link target.
+add_library(tetpress_lib INTERFACE)
+target_link_libraries(tetpress_lib INTERFACE tetpress_core tetpress_io tetpress_model
+                                             tetpress_distance tetpress_bmt tetpress_writers)
+
+add_subdirectory(apps/tetpress)
+
+if(TETPRESS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(TETPRESS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,2 @@
+// The tetpress command line (placeholder until the info command lands).
+int main() { return 0; }

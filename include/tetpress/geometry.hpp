@@ -1,0 +1,96 @@
+// Small value types shared by every stage: a 3D vector of doubles and an axis-aligned box.
+// Header-only, constexpr where possible; no dependency beyond the standard library.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace tetpress {
+
+struct Vec3 {
+  double x = 0.0;
+  double y = 0.0;
+  double z = 0.0;
+
+  constexpr double operator[](int axis) const { return axis == 0 ? x : (axis == 1 ? y : z); }
+  constexpr double& operator[](int axis) { return axis == 0 ? x : (axis == 1 ? y : z); }
+  friend constexpr bool operator==(const Vec3&, const Vec3&) = default;
+};
+
+constexpr Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+constexpr Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+constexpr Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
+constexpr Vec3 operator*(double s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
+constexpr Vec3 operator*(const Vec3& a, double s) { return {s * a.x, s * a.y, s * a.z}; }
+constexpr Vec3 operator/(const Vec3& a, double s) { return {a.x / s, a.y / s, a.z / s}; }
+constexpr Vec3& operator+=(Vec3& a, const Vec3& b) { a = a + b; return a; }
+constexpr Vec3& operator-=(Vec3& a, const Vec3& b) { a = a - b; return a; }
+constexpr Vec3& operator*=(Vec3& a, double s) { a = a * s; return a; }
+
+constexpr double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+constexpr double squared_norm(const Vec3& a) { return dot(a, a); }
+inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+inline Vec3 normalized(const Vec3& a) {
+  const double n = norm(a);
+  return n > 0.0 ? a / n : Vec3{};
+}
+constexpr Vec3 component_min(const Vec3& a, const Vec3& b) {
+  return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};
+}
+constexpr Vec3 component_max(const Vec3& a, const Vec3& b) {
+  return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)};
+}
+inline bool is_finite(const Vec3& a) {
+  return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
+}
+
+// Twice the signed area vector of triangle (a, b, c): its direction is the right-hand-rule normal.
+constexpr Vec3 triangle_area_vector(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return cross(b - a, c - a);
+}
+
+// Six times the signed volume of tetrahedron (a, b, c, d); positive when d lies on the side
+// of triangle (a, b, c) that its right-hand-rule normal points to: det(b-a, c-a, d-a).
+constexpr double signed_volume6(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return dot(cross(b - a, c - a), d - a);
+}
+
+// Axis-aligned box; an empty box has min > max.
+struct Box3 {
+  Vec3 min{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+           std::numeric_limits<double>::infinity()};
+  Vec3 max{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+           -std::numeric_limits<double>::infinity()};
+
+  constexpr bool empty() const { return min.x > max.x || min.y > max.y || min.z > max.z; }
+  constexpr void extend(const Vec3& p) {
+    min = component_min(min, p);
+    max = component_max(max, p);
+  }
+  constexpr void extend(const Box3& b) {
+    min = component_min(min, b.min);
+    max = component_max(max, b.max);
+  }
+  constexpr Vec3 size() const { return max - min; }
+  constexpr Vec3 center() const { return 0.5 * (min + max); }
+  inline double diagonal() const { return empty() ? 0.0 : norm(max - min); }
+  // Squared distance from p to the box (0 inside).
+  constexpr double squared_distance(const Vec3& p) const {
+    double d2 = 0.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double below = min[axis] - p[axis];
+      const double above = p[axis] - max[axis];
+      const double gap = std::max({below, above, 0.0});
+      d2 += gap * gap;
+    }
+    return d2;
+  }
+};
+
+}  // namespace tetpress

@@ -1,0 +1,6 @@
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(model)
+add_subdirectory(distance)
+add_subdirectory(bmt)
+add_subdirectory(writers)

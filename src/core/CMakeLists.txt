@@ -1,0 +1,1 @@
+tetpress_stage(core SOURCES boundary_model.cpp DEPS spdlog::spdlog fmt::fmt)
