@@ -61,6 +61,17 @@ constexpr double signed_volume6(const Vec3& a, const Vec3& b, const Vec3& c, con
   return dot(cross(b - a, c - a), d - a);
 }
 
+// Signed solid angle subtended at p by triangle (a, b, c) (Van Oosterom & Strackee 1983):
+// positive when p lies on the side the right-hand-rule normal points away from, so a closed
+// outward surface gives a total of 4*pi at interior points. In (-2*pi, 2*pi].
+inline double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ra = a - p, rb = b - p, rc = c - p;
+  const double la = norm(ra), lb = norm(rb), lc = norm(rc);
+  const double numerator = dot(ra, cross(rb, rc));
+  const double denominator = la * lb * lc + dot(ra, rb) * lc + dot(ra, rc) * lb + dot(rb, rc) * la;
+  return 2.0 * std::atan2(numerator, denominator);
+}
+
 // Axis-aligned box; an empty box has min > max.
 struct Box3 {
   Vec3 min{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),

@@ -90,4 +90,46 @@ void TextReader::fail(std::string_view message) const {
   throw InvalidInput(fmt::format("{}:{}: {}", file_, line(), message));
 }
 
+std::size_t TextReader::line_of(std::string_view text, std::size_t offset) {
+  const std::size_t end = std::min(offset, text.size());
+  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+}
+
+void TextReader::fail_at(std::size_t offset, std::string_view message) const {
+  throw InvalidInput(fmt::format("{}:{}: {}", file_, line_of(text_, offset), message));
+}
+
+void TextReader::skip_whitespace_and_comments(char comment) {
+  while (pos_ < text_.size()) {
+    const char c = text_[pos_];
+    if (is_space(c)) {
+      ++pos_;
+    } else if (c == comment) {
+      const std::size_t newline = text_.find('\n', pos_);
+      pos_ = newline == std::string_view::npos ? text_.size() : newline + 1;
+    } else {
+      break;
+    }
+  }
+}
+
+std::string_view TextReader::next_token(char comment) {
+  skip_whitespace_and_comments(comment);
+  const std::size_t start = pos_;
+  while (pos_ < text_.size() && !is_space(text_[pos_]) && text_[pos_] != comment) ++pos_;
+  return text_.substr(start, pos_ - start);
+}
+
+std::string_view TextReader::next_content_line(char comment) {
+  while (!at_end()) {
+    std::string_view line_text = next_line();
+    const std::size_t hash = line_text.find(comment);
+    if (hash != std::string_view::npos) line_text = line_text.substr(0, hash);
+    while (!line_text.empty() && is_space(line_text.back())) line_text.remove_suffix(1);
+    while (!line_text.empty() && is_space(line_text.front())) line_text.remove_prefix(1);
+    if (!line_text.empty()) return line_text;
+  }
+  return {};
+}
+
 }  // namespace tetpress::io

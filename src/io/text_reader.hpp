@@ -44,6 +44,22 @@ class TextReader {
 
   [[noreturn]] void fail(std::string_view message) const;
 
+  // Byte offset of the cursor, and moving it (clamped to the end of the text).
+  std::size_t position() const { return pos_; }
+  void set_position(std::size_t pos) { pos_ = pos < text_.size() ? pos : text_.size(); }
+  std::string_view text() const { return text_; }
+  // Like skip_whitespace / next_token, but a `comment` character starts a comment that runs
+  // to the end of its line and counts as whitespace.
+  void skip_whitespace_and_comments(char comment);
+  std::string_view next_token(char comment);
+  // The next line that is neither blank nor (after blanks) starting with `comment`, without
+  // its newline and trailing comment; empty at the end of the text.
+  std::string_view next_content_line(char comment);
+  // Throws InvalidInput "file:line: message" for the line holding byte `offset`.
+  [[noreturn]] void fail_at(std::size_t offset, std::string_view message) const;
+  // 1-based line of byte `offset` in `text`.
+  static std::size_t line_of(std::string_view text, std::size_t offset);
+
   static double parse_double(std::string_view token, bool& ok);
   static int64_t parse_int(std::string_view token, bool& ok);
   static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }

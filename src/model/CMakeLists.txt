@@ -1,2 +1,2 @@
 # Validation and facts of a boundary model.
-tetpress_stage(model SOURCES validate.cpp model_facts.cpp DEPS tetpress_core)
+tetpress_stage(model SOURCES model_check.cpp DEPS tetpress_core)

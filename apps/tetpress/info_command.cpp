@@ -1,0 +1,21 @@
+// `tetpress info INPUT...`: reads and checks a boundary model and prints its facts as JSON.
+// Open or defective models are reported, not refused; unreadable input is an error.
+#include <iostream>
+
+#include "commands.hpp"
+#include "model_json.hpp"
+#include "tetpress/io.hpp"
+#include "tetpress/model_check.hpp"
+
+namespace tetpress::app {
+
+int run_info(const InfoOptions& options) {
+  BoundaryModel model = read_boundary_model(options.inputs);
+  ModelCheckOptions check_options;
+  check_options.allow_open = true;  // report, don't refuse
+  const ModelCheck check = check_model(model, check_options);
+  std::cout << model_facts_json(model, check).dump(1) << '\n';
+  return 0;
+}
+
+}  // namespace tetpress::app

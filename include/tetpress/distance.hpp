@@ -1,0 +1,143 @@
+// Distance stage (DESIGN §3): exact point-to-boundary distances through an octree, the side
+// (region) of a point, per-region generalized winding numbers and self-intersection counts.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "tetpress/boundary_model.hpp"
+#include "tetpress/geometry.hpp"
+
+namespace tetpress {
+
+// Where on a triangle a closest point lies. Edge k joins corners k and (k+1) % 3.
+enum class FeatureKind : uint8_t { face, edge, vertex };
+struct TriangleFeature {
+  FeatureKind kind = FeatureKind::face;
+  int8_t index = 0;  // edge k or vertex k (0 for a face)
+  friend bool operator==(const TriangleFeature&, const TriangleFeature&) = default;
+};
+
+struct PointTriangleResult {
+  double squared_distance = 0.0;
+  Vec3 closest;
+  TriangleFeature feature;
+};
+
+// Exact closest point of triangle (a, b, c) to p by the Voronoi region of p in the triangle's
+// plane (Eberly / Ericson). Degenerate (needle, zero-area) triangles fall back to the nearest
+// of their three edges, so the result is always finite for finite input.
+PointTriangleResult closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b,
+                                              const Vec3& c);
+
+// Solid angle (steradians, signed: positive when p sees the triangle's back, i.e. p lies on the
+// side its right-hand-rule normal points away from) of triangle (a, b, c) seen from p
+// (Van Oosterom & Strackee).
+double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+struct WindingParams {
+  double beta = 2.0;         // a tree node is "far" when distance > beta * node radius (>0);
+                             // beta <= 0 means exact evaluation everywhere
+  int max_leaf_triangles = 8;  // BVH leaf size (triangles)
+};
+
+// Per-region generalized winding numbers (Jacobson et al. 2013):
+// w_r(p) = (sum of solid angles of triangles with from == r minus those with to == r) / 4 pi,
+// evaluated exactly or hierarchically (Barill et al. 2018, first-order dipole far field).
+// Immutable after construction; every query is const and thread-safe.
+class WindingNumbers {
+ public:
+  explicit WindingNumbers(const BoundaryModel& model, const WindingParams& params = {});
+  ~WindingNumbers();
+  WindingNumbers(WindingNumbers&&) noexcept;
+  WindingNumbers& operator=(WindingNumbers&&) noexcept;
+
+  // Number of region slots: 1 + the largest region id (slot 0 = exterior, always ~0 or -1).
+  int32_t region_slots() const;
+  // Fill w (size region_slots()) with w_r(p) for every region id r.
+  void exact(const Vec3& p, std::span<double> w) const;
+  void fast(const Vec3& p, std::span<double> w) const;
+  // The region r >= 1 with the largest w_r > 0.5, else 0 (exterior).
+  int32_t region_of(const Vec3& p) const;        // hierarchical
+  int32_t region_of_exact(const Vec3& p) const;  // direct sum over every triangle
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+enum class DistanceStructure : uint8_t { octree, bvh };
+
+struct DistanceParams {
+  DistanceStructure structure = DistanceStructure::octree;  // the paper's octree, or a BVH
+  int max_leaf_triangles = 8;  // octree: split a leaf holding more triangles than this
+  int max_depth = 12;          // octree: maximum depth (root = 0), stops endless splitting
+  double root_growth = 1e-3;   // octree root = cubified bbox grown by this fraction of its side
+  int bvh_leaf_triangles = 4;  // BVH: leaf size (triangles)
+  WindingParams winding;       // for ambiguous sides (non-manifold or pinched features)
+};
+
+struct NearestResult {
+  double distance = 0.0;  // +inf when there is no candidate triangle
+  Vec3 closest;
+  int32_t triangle = -1;
+  TriangleFeature feature;
+  // nearest(): the region containing p (0 = exterior). nearest_between(p, a, b): a or b, the
+  // side of the a|b interface p lies on (-1 when p lies on it or no such triangle exists).
+  int32_t region = 0;
+  // nearest(): true when the pseudo-normals left the side ambiguous (p on the surface, or a
+  // non-manifold / pinched feature) and the region came from the winding numbers.
+  bool region_from_winding = false;
+};
+
+struct DistanceStats {
+  int64_t nodes = 0;
+  int64_t leaves = 0;
+  int64_t leaf_references = 0;  // sum of triangle counts over leaves (>= triangles)
+  int32_t depth = 0;
+  int32_t region_pairs = 0;
+};
+
+// Distances to the triangles of a BoundaryModel (it copies what it needs from the model).
+// Immutable after construction; every query is const and thread-safe.
+class BoundaryDistance {
+ public:
+  explicit BoundaryDistance(const BoundaryModel& model, const DistanceParams& params = {});
+  ~BoundaryDistance();
+  BoundaryDistance(BoundaryDistance&&) noexcept;
+  BoundaryDistance& operator=(BoundaryDistance&&) noexcept;
+
+  // The nearest point on any triangle, and the region containing p.
+  NearestResult nearest(const Vec3& p) const;
+  // The nearest point on the triangles whose unordered region pair is {a, b}.
+  NearestResult nearest_between(const Vec3& p, int32_t a, int32_t b) const;
+  // True when some triangle lies within `radius` of p (closed: distance <= radius).
+  bool any_within(const Vec3& p, double radius) const;
+  // The region containing p (nearest() without the rest).
+  int32_t region_of(const Vec3& p) const { return nearest(p).region; }
+
+  const WindingNumbers& winding_numbers() const;
+  DistanceStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct SelfIntersectionReport {
+  int64_t disjoint_pairs = 0;       // intersecting pairs that share no vertex
+  int64_t vertex_sharing_pairs = 0;  // pairs sharing one vertex that meet elsewhere too
+  std::vector<std::pair<int32_t, int32_t>> examples;  // up to max_examples pairs, sorted
+  int64_t total() const { return disjoint_pairs + vertex_sharing_pairs; }
+};
+
+// Pairs of intersecting triangles (pairs sharing an edge are not tested), using a BVH for
+// candidates and orientation predicates (double precision) for the triangle-triangle test.
+SelfIntersectionReport count_self_intersections(const BoundaryModel& model,
+                                                int max_examples = 10);
+
+}  // namespace tetpress
