@@ -376,12 +376,15 @@ ModelCheck check_model(BoundaryModel& model, const ModelCheckOptions& options) {
         fmt::format("{}: {} duplicate triangle(s)", model.source, check.defects.duplicate_triangles));
 
   if (!options.allow_open) {
-    for (const RegionFacts& region : check.regions) {
+    // Name a real region before the exterior, whose boundary is the union of theirs.
+    std::vector<RegionFacts> by_blame(check.regions.begin(), check.regions.end());
+    std::stable_partition(by_blame.begin(), by_blame.end(), [](const RegionFacts& r) { return r.id != 0; });
+    for (const RegionFacts& region : by_blame) {
       if (!region.closed())
         throw InvalidInput(fmt::format("{}: the boundary of {} is not closed: {} open edge(s)", model.source,
                                        region_label(model, region.id), region.open_edges));
     }
-    for (const RegionFacts& region : check.regions) {
+    for (const RegionFacts& region : by_blame) {
       if (!region.oriented())
         throw InvalidInput(fmt::format(
             "{}: the boundary of {} is not consistently oriented: {} edge(s) used twice in one direction "

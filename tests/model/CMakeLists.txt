@@ -1,1 +1,1 @@
-# tests of this stage: tetpress_test(...)
+tetpress_test(model SOURCES test_model_check.cpp DEPS tetpress_model)
