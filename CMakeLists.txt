@@ -49,7 +49,8 @@ add_subdirectory(src)
 # The library: every stage in one link target.
 add_library(tetpress_lib INTERFACE)
 target_link_libraries(tetpress_lib INTERFACE tetpress_core tetpress_io tetpress_model
-                                             tetpress_distance tetpress_bmt tetpress_writers)
+                                             tetpress_distance tetpress_bmt tetpress_writers
+                                             tetpress_dmesh tetpress_compress)
 
 add_subdirectory(apps/tetpress)
 

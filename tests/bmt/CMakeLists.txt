@@ -1,1 +1,2 @@
-# tests of this stage: tetpress_test(...)
+# Tests of the BMT grid stage.
+tetpress_test(bmt SOURCES test_bmt.cpp DEPS tetpress_bmt TBB::tbb)
