@@ -14,7 +14,9 @@ namespace tetpress::io {
 
 namespace {
 
-constexpr bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+constexpr bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
 
 class ObjParser {
  public:
@@ -22,6 +24,7 @@ class ObjParser {
       : begin_(bytes.data()), end_(bytes.data() + bytes.size()), bytes_(bytes), file_(file_name) {}
 
   SurfaceMesh parse() {
+    reserve();
     const char* p = begin_;
     while (p < end_) {
       while (p < end_ && (is_blank(*p) || *p == '\n')) ++p;
@@ -36,7 +39,8 @@ class ObjParser {
       }
     }
     if (max_index_ > static_cast<int64_t>(mesh_.vertices.size())) {
-      fail(max_index_at_, fmt::format("vertex index {} out of range ({} vertices)", max_index_, mesh_.vertices.size()));
+      fail(max_index_at_,
+           fmt::format("vertex index {} out of range ({} vertices)", max_index_, mesh_.vertices.size()));
     }
     require_triangles(mesh_, file_);
     return std::move(mesh_);
@@ -44,8 +48,26 @@ class ObjParser {
 
  private:
   [[noreturn]] void fail(const char* at, std::string_view message) const {
-    throw InvalidInput(fmt::format("{}:{}: {}", file_, TextReader::line_of(bytes_, static_cast<std::size_t>(at - begin_)),
-                                   message));
+    throw InvalidInput(fmt::format(
+        "{}:{}: {}", file_, TextReader::line_of(bytes_, static_cast<std::size_t>(at - begin_)), message));
+  }
+
+  // Reserves the arrays from a quick count of the lines starting with "v " and "f ".
+  void reserve() {
+    std::size_t vertex_lines = 0;
+    std::size_t face_lines = 0;
+    const char* p = begin_;
+    while (p + 1 < end_) {
+      if (p[1] == ' ') {
+        vertex_lines += p[0] == 'v' ? 1 : 0;
+        face_lines += p[0] == 'f' ? 1 : 0;
+      }
+      const void* found = std::memchr(p, '\n', static_cast<std::size_t>(end_ - p));
+      if (found == nullptr) break;
+      p = static_cast<const char*>(found) + 1;
+    }
+    mesh_.vertices.reserve(vertex_lines);
+    mesh_.triangles.reserve(face_lines);
   }
 
   // Skips blanks and backslash-newline continuations; stops at a newline or anything else.
@@ -94,8 +116,10 @@ class ObjParser {
       if (*p == '+') ++p;
       double value = 0.0;
       const auto [next, ec] = std::from_chars(p, end_, value);
-      if (ec == std::errc::result_out_of_range) fail(start, fmt::format("coordinate '{}' out of range", token_at(start)));
-      if (ec != std::errc() || !is_delimiter(next)) fail(start, fmt::format("bad vertex coordinate '{}'", token_at(start)));
+      if (ec == std::errc::result_out_of_range)
+        fail(start, fmt::format("coordinate '{}' out of range", token_at(start)));
+      if (ec != std::errc() || !is_delimiter(next))
+        fail(start, fmt::format("bad vertex coordinate '{}'", token_at(start)));
       v[axis] = value;
       p = next;
     }
@@ -124,7 +148,8 @@ class ObjParser {
       if (*p == '+') ++p;
       int64_t index = 0;
       const auto [next, ec] = std::from_chars(p, end_, index);
-      if (ec == std::errc::result_out_of_range) fail(start, fmt::format("vertex index '{}' out of range", token_at(start)));
+      if (ec == std::errc::result_out_of_range)
+        fail(start, fmt::format("vertex index '{}' out of range", token_at(start)));
       if (ec != std::errc()) fail(start, fmt::format("bad vertex index '{}'", token_at(start)));
       p = next;
       if (p < end_ && *p == '/') {  // texture and normal indices: skipped
@@ -146,14 +171,16 @@ class ObjParser {
       } else if (index < 0) {
         resolved = count + index;
         if (resolved < 0) {
-          fail(start, fmt::format("relative vertex index {} out of range ({} vertices so far)", index, count));
+          fail(start,
+               fmt::format("relative vertex index {} out of range ({} vertices so far)", index, count));
         }
       } else {
         fail(start, "vertex index 0 (OBJ indices start at 1)");
       }
       polygon_.push_back(static_cast<int32_t>(resolved));
     }
-    if (polygon_.size() < 3) fail(face_start, fmt::format("face with {} vertices (at least 3 needed)", polygon_.size()));
+    if (polygon_.size() < 3)
+      fail(face_start, fmt::format("face with {} vertices (at least 3 needed)", polygon_.size()));
     append_fan(mesh_.triangles, polygon_);
     return p;
   }

@@ -50,7 +50,8 @@ bool is_off_keyword(std::string_view token, bool& dimension_keyword) {
 
 class OffParser {
  public:
-  OffParser(std::string_view bytes, const std::string& file_name) : bytes_(bytes), reader_(bytes, file_name) {}
+  OffParser(std::string_view bytes, const std::string& file_name)
+      : bytes_(bytes), reader_(bytes, file_name) {}
 
   SurfaceMesh parse() {
     const auto [vertex_count, face_count] = parse_header();
@@ -79,7 +80,8 @@ class OffParser {
       polygon.clear();
       for (int64_t k = 0; k < size; ++k) {
         const std::string_view token = tokens.next();
-        if (token.empty()) fail(line, fmt::format("face {} lists fewer than its {} vertex indices", i + 1, size));
+        if (token.empty())
+          fail(line, fmt::format("face {} lists fewer than its {} vertex indices", i + 1, size));
         const int64_t index = parse_int(line, token, "vertex index");
         if (index < 0 || index >= vertex_count) {
           fail(line, fmt::format("face index {} out of range ({} vertices)", index, vertex_count));
@@ -134,14 +136,18 @@ class OffParser {
     if (!edge_token.empty()) parse_int(counts, edge_token, "edge count");
     if (!count_tokens.next().empty()) fail(counts, "expected the vertex, face and edge counts only");
     constexpr int64_t max_count = std::numeric_limits<int32_t>::max();
-    if (vertex_count < 0 || vertex_count > max_count) fail(counts, fmt::format("bad vertex count {}", vertex_count));
-    if (face_count < 0 || face_count > max_count) fail(counts, fmt::format("bad face count {}", face_count));
+    if (vertex_count < 0) fail(counts, fmt::format("bad vertex count {}", vertex_count));
+    if (face_count < 0) fail(counts, fmt::format("bad face count {}", face_count));
+    if (vertex_count > max_count) fail(counts, fmt::format("vertex count {} is too large", vertex_count));
+    if (face_count > max_count) fail(counts, fmt::format("face count {} is too large", face_count));
     // Every vertex line holds at least "0 0 0", every face line "3 0 1 2", lines separated.
     const int64_t needed = 6 * vertex_count + 8 * face_count - 1;
     const auto left = static_cast<int64_t>(bytes_.size() - reader_.position());
     if (needed > left) {
-      fail(counts, fmt::format("header says {} vertices and {} faces, which needs at least {} bytes, but only {} remain",
-                               vertex_count, face_count, needed, left));
+      fail(counts,
+           fmt::format(
+               "header says {} vertices and {} faces, which needs at least {} bytes, but only {} remain",
+               vertex_count, face_count, needed, left));
     }
     return {vertex_count, face_count};
   }

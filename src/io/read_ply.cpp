@@ -34,18 +34,24 @@ std::optional<PlyType> ply_type(std::string_view name) {
 constexpr std::size_t type_size(PlyType type) {
   switch (type) {
     case PlyType::int8:
-    case PlyType::uint8: return 1;
+    case PlyType::uint8:
+      return 1;
     case PlyType::int16:
-    case PlyType::uint16: return 2;
+    case PlyType::uint16:
+      return 2;
     case PlyType::int32:
     case PlyType::uint32:
-    case PlyType::float32: return 4;
-    case PlyType::float64: return 8;
+    case PlyType::float32:
+      return 4;
+    case PlyType::float64:
+      return 8;
   }
   return 1;
 }
 
-constexpr bool is_float_type(PlyType type) { return type == PlyType::float32 || type == PlyType::float64; }
+constexpr bool is_float_type(PlyType type) {
+  return type == PlyType::float32 || type == PlyType::float64;
+}
 
 struct PlyProperty {
   std::string name;
@@ -89,7 +95,9 @@ class PlyParser {
     locate_mesh_properties();
     check_size();
     mesh_.vertices.resize(static_cast<std::size_t>(vertex_count_));
-    if (face_element_ >= 0) mesh_.triangles.reserve(static_cast<std::size_t>(elements_[static_cast<std::size_t>(face_element_)].count));
+    if (face_element_ >= 0)
+      mesh_.triangles.reserve(
+          static_cast<std::size_t>(elements_[static_cast<std::size_t>(face_element_)].count));
     pos_ = reader_.position();
     for (std::size_t e = 0; e < elements_.size(); ++e) read_element(e);
     require_triangles(mesh_, file_);
@@ -138,7 +146,8 @@ class PlyParser {
         if (words.size() == 5 && words[1] == "list") {
           const auto count_type = ply_type(words[2]);
           const auto item_type = ply_type(words[3]);
-          if (!count_type || is_float_type(*count_type)) fail_here(fmt::format("bad list count type '{}'", words[2].substr(0, 40)));
+          if (!count_type || is_float_type(*count_type))
+            fail_here(fmt::format("bad list count type '{}'", words[2].substr(0, 40)));
           if (!item_type) fail_here(fmt::format("unknown property type '{}'", words[3].substr(0, 40)));
           property = {std::string(words[4]), true, *count_type, *item_type};
         } else if (words.size() == 3) {
@@ -186,7 +195,8 @@ class PlyParser {
     }
     vertex_count_ = elements_[static_cast<std::size_t>(vertex_element_)].count;
     constexpr int64_t max_count = std::numeric_limits<int32_t>::max();
-    if (vertex_count_ > max_count) fail_file(file_, fmt::format("PLY vertex count {} is too large", vertex_count_));
+    if (vertex_count_ > max_count)
+      fail_file(file_, fmt::format("PLY vertex count {} is too large", vertex_count_));
     if (face_element_ >= 0 && elements_[static_cast<std::size_t>(face_element_)].count > max_count) {
       fail_file(file_, fmt::format("PLY face count {} is too large",
                                    elements_[static_cast<std::size_t>(face_element_)].count));
@@ -202,7 +212,8 @@ class PlyParser {
         if (format_ == PlyFormat::ascii) {
           per_instance += 1;
         } else {
-          per_instance += static_cast<int64_t>(type_size(property.is_list ? property.count_type : property.type));
+          per_instance +=
+              static_cast<int64_t>(type_size(property.is_list ? property.count_type : property.type));
         }
       }
       needed = saturating_add(needed, saturating_mul(per_instance, element.count));
@@ -211,9 +222,10 @@ class PlyParser {
     const int64_t bytes_needed = format_ == PlyFormat::ascii ? saturating_mul(needed, 2) - 1 : needed;
     const auto left = static_cast<int64_t>(bytes_.size() - reader_.position());
     if (bytes_needed > left) {
-      fail_file(file_, fmt::format("PLY header counts need at least {} bytes of data, but the file has only {} after "
-                                   "the header",
-                                   bytes_needed, left));
+      fail_file(file_, fmt::format(
+                           "PLY header counts need at least {} bytes of data, but the file has only {} after "
+                           "the header",
+                           bytes_needed, left));
     }
   }
 
@@ -269,8 +281,10 @@ class PlyParser {
       const PlyValue value = read_value(property.type);
       int64_t index = value.integer;
       if (value.is_real) {
-        if (!(value.real >= 0.0 && value.real < static_cast<double>(vertex_count_)) || std::floor(value.real) != value.real) {
-          fail_here(index_at, fmt::format("face index {} is not a vertex index ({} vertices)", value.real, vertex_count_));
+        if (!(value.real >= 0.0 && value.real < static_cast<double>(vertex_count_)) ||
+            std::floor(value.real) != value.real) {
+          fail_here(index_at, fmt::format("face index {} is not a vertex index ({} vertices)", value.real,
+                                          vertex_count_));
         }
         index = static_cast<int64_t>(value.real);
       }
@@ -305,12 +319,24 @@ class PlyParser {
     }
     PlyValue value;
     switch (type) {
-      case PlyType::int8: value.integer = load<int8_t>(raw); break;
-      case PlyType::uint8: value.integer = load<uint8_t>(raw); break;
-      case PlyType::int16: value.integer = load<int16_t>(raw); break;
-      case PlyType::uint16: value.integer = load<uint16_t>(raw); break;
-      case PlyType::int32: value.integer = load<int32_t>(raw); break;
-      case PlyType::uint32: value.integer = load<uint32_t>(raw); break;
+      case PlyType::int8:
+        value.integer = load<int8_t>(raw);
+        break;
+      case PlyType::uint8:
+        value.integer = load<uint8_t>(raw);
+        break;
+      case PlyType::int16:
+        value.integer = load<int16_t>(raw);
+        break;
+      case PlyType::uint16:
+        value.integer = load<uint16_t>(raw);
+        break;
+      case PlyType::int32:
+        value.integer = load<int32_t>(raw);
+        break;
+      case PlyType::uint32:
+        value.integer = load<uint32_t>(raw);
+        break;
       case PlyType::float32:
         value.real = load<float>(raw);
         value.is_real = true;
@@ -352,13 +378,20 @@ class PlyParser {
 
   static bool fits(PlyType type, int64_t v) {
     switch (type) {
-      case PlyType::int8: return v >= -128 && v <= 127;
-      case PlyType::uint8: return v >= 0 && v <= 255;
-      case PlyType::int16: return v >= -32768 && v <= 32767;
-      case PlyType::uint16: return v >= 0 && v <= 65535;
-      case PlyType::int32: return v >= std::numeric_limits<int32_t>::min() && v <= std::numeric_limits<int32_t>::max();
-      case PlyType::uint32: return v >= 0 && v <= std::numeric_limits<uint32_t>::max();
-      default: return true;
+      case PlyType::int8:
+        return v >= -128 && v <= 127;
+      case PlyType::uint8:
+        return v >= 0 && v <= 255;
+      case PlyType::int16:
+        return v >= -32768 && v <= 32767;
+      case PlyType::uint16:
+        return v >= 0 && v <= 65535;
+      case PlyType::int32:
+        return v >= std::numeric_limits<int32_t>::min() && v <= std::numeric_limits<int32_t>::max();
+      case PlyType::uint32:
+        return v >= 0 && v <= std::numeric_limits<uint32_t>::max();
+      default:
+        return true;
     }
   }
 

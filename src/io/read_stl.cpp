@@ -35,7 +35,8 @@ class Welder {
   explicit Welder(std::size_t expected_corners) { map_.reserve(expected_corners / 4 + 16); }
 
   int32_t add(const Vec3& p, SurfaceMesh& mesh) {
-    const CornerKey key{std::bit_cast<uint64_t>(p.x), std::bit_cast<uint64_t>(p.y), std::bit_cast<uint64_t>(p.z)};
+    const CornerKey key{std::bit_cast<uint64_t>(p.x), std::bit_cast<uint64_t>(p.y),
+                        std::bit_cast<uint64_t>(p.z)};
     const auto [it, inserted] = map_.try_emplace(key, static_cast<int32_t>(mesh.vertices.size()));
     if (inserted) mesh.vertices.push_back(p);
     return it->second;
@@ -56,8 +57,8 @@ float read_float_le(const char* p) {
 
 uint32_t read_u32_le(const char* p) {
   const auto* b = reinterpret_cast<const unsigned char*>(p);
-  return static_cast<uint32_t>(b[0]) | (static_cast<uint32_t>(b[1]) << 8) | (static_cast<uint32_t>(b[2]) << 16) |
-         (static_cast<uint32_t>(b[3]) << 24);
+  return static_cast<uint32_t>(b[0]) | (static_cast<uint32_t>(b[1]) << 8) |
+         (static_cast<uint32_t>(b[2]) << 16) | (static_cast<uint32_t>(b[3]) << 24);
 }
 
 SurfaceMesh parse_binary(std::string_view bytes, uint32_t count, const std::string& file_name) {
@@ -124,7 +125,8 @@ class AsciiStlParser {
         }
         polygon.push_back(welder_.add(p, mesh_));
       }
-      if (polygon.size() < 3) reader_.fail(fmt::format("facet with {} vertices (at least 3 needed)", polygon.size()));
+      if (polygon.size() < 3)
+        reader_.fail(fmt::format("facet with {} vertices (at least 3 needed)", polygon.size()));
       append_fan(mesh_.triangles, polygon);
       expect("endfacet");
     }
@@ -174,12 +176,13 @@ SurfaceMesh parse_stl(std::string_view bytes, const std::string& file_name) {
     if (expected == bytes.size()) return parse_binary(bytes, count, file_name);
     if (!starts_with_solid(bytes) || looks_binary(bytes)) {
       fail_at_byte(file_name, 80,
-                   fmt::format("binary STL header says {} triangles ({} bytes) but the file has {} bytes", count,
-                               expected, bytes.size()));
+                   fmt::format("binary STL header says {} triangles ({} bytes) but the file has {} bytes",
+                               count, expected, bytes.size()));
     }
   } else if (!starts_with_solid(bytes)) {
-    fail_file(file_name, fmt::format("not an STL file (no 'solid' keyword, and {} bytes is too short for binary STL)",
-                                     bytes.size()));
+    fail_file(file_name,
+              fmt::format("not an STL file (no 'solid' keyword, and {} bytes is too short for binary STL)",
+                          bytes.size()));
   }
   return AsciiStlParser(bytes, file_name).parse();
 }

@@ -49,10 +49,18 @@ SurfaceMesh read_with(const std::filesystem::path& path, Parser parser) {
 
 }  // namespace
 
-SurfaceMesh read_obj(const std::filesystem::path& path) { return read_with(path, io::parse_obj); }
-SurfaceMesh read_off(const std::filesystem::path& path) { return read_with(path, io::parse_off); }
-SurfaceMesh read_stl(const std::filesystem::path& path) { return read_with(path, io::parse_stl); }
-SurfaceMesh read_ply(const std::filesystem::path& path) { return read_with(path, io::parse_ply); }
+SurfaceMesh read_obj(const std::filesystem::path& path) {
+  return read_with(path, io::parse_obj);
+}
+SurfaceMesh read_off(const std::filesystem::path& path) {
+  return read_with(path, io::parse_off);
+}
+SurfaceMesh read_stl(const std::filesystem::path& path) {
+  return read_with(path, io::parse_stl);
+}
+SurfaceMesh read_ply(const std::filesystem::path& path) {
+  return read_with(path, io::parse_ply);
+}
 
 SurfaceMesh read_surface(const std::filesystem::path& path) {
   const std::string extension = path.extension().string();
