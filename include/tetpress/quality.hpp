@@ -22,8 +22,8 @@ struct TetQuality {
   double max_dihedral_deg = 0.0;  // largest of the 6 dihedral angles, degrees
   double radius_ratio = 0.0;      // 3 * inradius / circumradius, clamped to [0, 1 + 1e-9]
   double longest_edge = 0.0;
-  bool zero_volume = false;       // |volume6| <= 1e-12 * longest_edge^3
-  bool inverted = false;          // volume6 < 0 and not zero_volume
+  bool zero_volume = false;  // |volume6| <= 1e-12 * longest_edge^3
+  bool inverted = false;     // volume6 < 0 and not zero_volume
 };
 
 TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
@@ -34,7 +34,7 @@ std::vector<double> min_dihedral_per_tet(const TetMesh& mesh);
 struct RegionQuality {
   int32_t region = 0;
   int64_t tets = 0;
-  double volume = 0.0;              // sum of |V| of its tets
+  double volume = 0.0;  // sum of |V| of its tets
   double min_dihedral_deg = 0.0;
 };
 
@@ -51,12 +51,12 @@ struct QualitySummary {
   int64_t n_max_dihedral_above_170 = 0;
   double min_radius_ratio = 0.0;
   double mean_radius_ratio = 0.0;
-  int64_t n_inverted = 0;      // volume6 < 0 beyond the zero tolerance (tetquality's definition
-                               // with --orientation positive)
-  int64_t n_zero_volume = 0;   // |6V| <= 1e-12 * longest edge^3
-  int64_t n_nonpositive = 0;   // volume6 <= 0 exactly (the TetMesh invariant is volume6 > 0)
-  double total_volume = 0.0;   // sum of |V|
-  double min_volume = 0.0;     // min |V|
+  int64_t n_inverted = 0;     // volume6 < 0 beyond the zero tolerance (tetquality's definition
+                              // with --orientation positive)
+  int64_t n_zero_volume = 0;  // |6V| <= 1e-12 * longest edge^3
+  int64_t n_nonpositive = 0;  // volume6 <= 0 exactly (the TetMesh invariant is volume6 > 0)
+  double total_volume = 0.0;  // sum of |V|
+  double min_volume = 0.0;    // min |V|
   double max_volume = 0.0;
   std::vector<RegionQuality> regions;  // ascending region id, only labels present
 };

@@ -35,13 +35,14 @@ struct WriteOptions {
 //                Tets only.
 //   .node, .ele  TetGen: writes base.node, base.ele (region as the one attribute) and, when
 //                write_boundary, base.face (boundary marker = pair index); 1-based indices.
-// Triangle normals point from the pair's larger label a into the smaller b (see FacePatch).
+// Every format keeps each tet's vertex order, so signed_volume6 > 0 after read-back (VTK and
+// Gmsh reference order; TetGen's own output may use the opposite sign). Triangle normals
+// point from the pair's larger label a into the smaller b (see FacePatch).
 // The write goes to a temporary file in the same directory, renamed over `path` only on
 // success. Throws IoError naming the file when anything fails (no file is left behind and an
 // existing file is untouched), InvalidInput for an unknown extension (listing the supported
 // ones), an unknown msh_version, or an inconsistent mesh.
-void write_tet_mesh(const std::filesystem::path& path, const TetMesh& mesh,
-                    const WriteOptions& options = {});
+void write_tet_mesh(const std::filesystem::path& path, const TetMesh& mesh, const WriteOptions& options = {});
 
 // The name of the surface patch between labels a and b as written to the files ("a|b"
 // from region_names; "region N" for an unnamed label, "exterior" for 0).

@@ -1,9 +1,11 @@
 // Boundary and interface faces of a labelled tet mesh: faces are bucketed by their smallest
 // vertex (CSR), matched inside each bucket, and gathered per region pair in tet order.
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <utility>
 
@@ -39,69 +41,78 @@ std::vector<FacePatch> boundary_faces(const TetMesh& mesh) {
     int32_t hi;
     int32_t face;  // 4 * tet + local face
   };
+  // Pass 1 counts the faces per smallest vertex, pass 2 scatters them (slot order within a
+  // bucket may vary with threads; the per-bucket sort below makes the result deterministic).
+  auto sorted_face = [&](std::size_t i) {
+    auto v = face_vertices(mesh.tets[i / 4], static_cast<int>(i % 4));
+    if (v[0] > v[1]) std::swap(v[0], v[1]);
+    if (v[1] > v[2]) std::swap(v[1], v[2]);
+    if (v[0] > v[1]) std::swap(v[0], v[1]);
+    return v;
+  };
+  std::vector<std::atomic<int64_t>> fill(nv + 1);
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, nf, 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          fill[static_cast<std::size_t>(sorted_face(i)[0]) + 1].fetch_add(1, std::memory_order_relaxed);
+        }
+      });
   std::vector<int64_t> start(nv + 1, 0);
-  std::vector<std::array<int32_t, 3>> sorted(nf);
-  for (std::size_t t = 0; t < nt; ++t) {
-    for (int f = 0; f < 4; ++f) {
-      auto v = face_vertices(mesh.tets[t], f);
-      std::sort(v.begin(), v.end());
-      sorted[4 * t + static_cast<std::size_t>(f)] = v;
-      ++start[static_cast<std::size_t>(v[0]) + 1];
-    }
-  }
   for (std::size_t v = 0; v < nv; ++v) {
-    start[v + 1] += start[v];
+    start[v + 1] = start[v] + fill[v + 1].load(std::memory_order_relaxed);
+    fill[v].store(start[v], std::memory_order_relaxed);
   }
   std::vector<Key> keys(nf);
-  {
-    std::vector<int64_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < nf; ++i) {
-      const auto& v = sorted[i];
-      keys[static_cast<std::size_t>(fill[static_cast<std::size_t>(v[0])]++)] = {
-          v[1], v[2], static_cast<int32_t>(i)};
-    }
-  }
-  sorted.clear();
-  sorted.shrink_to_fit();
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, nf, 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const auto v = sorted_face(i);
+          const int64_t slot = fill[static_cast<std::size_t>(v[0])].fetch_add(1, std::memory_order_relaxed);
+          keys[static_cast<std::size_t>(slot)] = {v[1], v[2], static_cast<int32_t>(i)};
+        }
+      });
 
   // other[face] = the label on the far side of a face to be emitted (0 = hull), -1 otherwise.
   // A face between two labels is emitted once, by the tet with the larger label.
   std::vector<int32_t> other(nf, -1);
   std::vector<int32_t> bad(nv, -1);  // per bucket: a face shared by > 2 tets
-  tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) {
-    const auto first = keys.begin() + start[v];
-    const auto last = keys.begin() + start[v + 1];
-    std::sort(first, last, [](const Key& x, const Key& y) {
-      return x.mid != y.mid ? x.mid < y.mid : (x.hi != y.hi ? x.hi < y.hi : x.face < y.face);
-    });
-    for (auto it = first; it != last;) {
-      auto run_end = it + 1;
-      while (run_end != last && run_end->mid == it->mid && run_end->hi == it->hi) {
-        ++run_end;
-      }
-      const auto count = run_end - it;
-      if (count == 1) {
-        other[static_cast<std::size_t>(it->face)] = 0;
-      } else if (count == 2) {
-        const int32_t la = mesh.tet_region[static_cast<std::size_t>(it->face / 4)];
-        const int32_t lb = mesh.tet_region[static_cast<std::size_t>((it + 1)->face / 4)];
-        if (la > lb) {
-          other[static_cast<std::size_t>(it->face)] = lb;
-        } else if (lb > la) {
-          other[static_cast<std::size_t>((it + 1)->face)] = la;
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, nv, 1 << 10), [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t v = range.begin(); v != range.end(); ++v) {
+          const auto first = keys.begin() + start[v];
+          const auto last = keys.begin() + start[v + 1];
+          std::sort(first, last, [](const Key& x, const Key& y) {
+            return x.mid != y.mid ? x.mid < y.mid : (x.hi != y.hi ? x.hi < y.hi : x.face < y.face);
+          });
+          for (auto it = first; it != last;) {
+            auto run_end = it + 1;
+            while (run_end != last && run_end->mid == it->mid && run_end->hi == it->hi) {
+              ++run_end;
+            }
+            const auto count = run_end - it;
+            if (count == 1) {
+              other[static_cast<std::size_t>(it->face)] = 0;
+            } else if (count == 2) {
+              const int32_t la = mesh.tet_region[static_cast<std::size_t>(it->face / 4)];
+              const int32_t lb = mesh.tet_region[static_cast<std::size_t>((it + 1)->face / 4)];
+              if (la > lb) {
+                other[static_cast<std::size_t>(it->face)] = lb;
+              } else if (lb > la) {
+                other[static_cast<std::size_t>((it + 1)->face)] = la;
+              }
+            } else if (bad[v] < 0) {
+              bad[v] = it->face;
+            }
+            it = run_end;
+          }
         }
-      } else if (bad[v] < 0) {
-        bad[v] = it->face;
-      }
-      it = run_end;
-    }
-  });
+      });
   for (std::size_t v = 0; v < nv; ++v) {
     if (bad[v] >= 0) {
       const auto tri = face_vertices(mesh.tets[static_cast<std::size_t>(bad[v] / 4)], bad[v] % 4);
-      throw InvalidInput(fmt::format(
-          "boundary_faces: face ({}, {}, {}) of tet {} is shared by more than two tets", tri[0],
-          tri[1], tri[2], bad[v] / 4));
+      throw InvalidInput(
+          fmt::format("boundary_faces: face ({}, {}, {}) of tet {} is shared by more than two tets", tri[0],
+                      tri[1], tri[2], bad[v] / 4));
     }
   }
 

@@ -17,19 +17,19 @@ void check_tet_mesh(const TetMesh& mesh, std::string_view what) {
     throw InvalidInput(fmt::format("{}: {} vertices exceed the 32-bit index range", what, nv));
   }
   if (mesh.tet_region.size() != mesh.tets.size()) {
-    throw InvalidInput(fmt::format("{}: {} region labels for {} tets", what,
-                                   mesh.tet_region.size(), mesh.tets.size()));
+    throw InvalidInput(
+        fmt::format("{}: {} region labels for {} tets", what, mesh.tet_region.size(), mesh.tets.size()));
   }
   for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
     for (const int32_t v : mesh.tets[t]) {
       if (v < 0 || v >= nv) {
-        throw InvalidInput(fmt::format("{}: tet {} has vertex index {} out of range ({} vertices)",
-                                       what, t, v, nv));
+        throw InvalidInput(
+            fmt::format("{}: tet {} has vertex index {} out of range ({} vertices)", what, t, v, nv));
       }
     }
     if (mesh.tet_region[t] < 1) {
-      throw InvalidInput(fmt::format("{}: tet {} has region label {} (labels must be >= 1)", what,
-                                     t, mesh.tet_region[t]));
+      throw InvalidInput(
+          fmt::format("{}: tet {} has region label {} (labels must be >= 1)", what, t, mesh.tet_region[t]));
     }
   }
   for (const auto& [name, values] : mesh.int_cell_data) {

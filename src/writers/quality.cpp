@@ -55,8 +55,8 @@ TetQuality measure(const std::array<Vec3, 4>& p, std::array<double, 6>* angles) 
   q.max_dihedral_deg = dmax;
   q.longest_edge = std::sqrt(l2max);
   // Twice the face areas; S = sum of the four face areas.
-  const double s = 0.5 * (norm(cross(p[2] - p[1], p[3] - p[1])) + norm(bxc) + norm(cross(a, c)) +
-                          norm(cross(a, b)));
+  const double s =
+      0.5 * (norm(cross(p[2] - p[1], p[3] - p[1])) + norm(bxc) + norm(cross(a, c)) + norm(cross(a, b)));
   const Vec3 num = dot(a, a) * bxc + dot(b, b) * cross(c, a) + dot(c, c) * cross(a, b);
   double r = 3.0 * det * det / (s * norm(num));
   if (!std::isfinite(r)) {

@@ -1,1 +1,5 @@
-# tests of this stage: tetpress_test(...)
+# Tests of the writers stage: quality measures, boundary faces, every format read back with
+# meshio, gmsh and ../shared/tools/tetquality (python modules missing = failure, not skip).
+tetpress_test(writers
+  SOURCES test_quality.cpp test_boundary.cpp test_writers.cpp
+  DEPS tetpress_writers nlohmann_json::nlohmann_json)
