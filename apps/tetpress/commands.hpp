@@ -12,7 +12,26 @@ struct InfoOptions {
   std::vector<std::filesystem::path> inputs;
 };
 
+struct MeshCommandOptions {
+  std::vector<std::filesystem::path> inputs;
+  std::filesystem::path output;
+  std::filesystem::path report;      // empty: no JSON report
+  int max_level = -1;
+  std::string edge_length;           // "0.01" (model units) or "1%" (of the bbox diagonal)
+  int min_level = 0;
+  double coarse_cell = 0.0;
+  std::string stop_after = "finish";  // grid | dmesh | compress | finish
+  std::string msh_version = "4.1";
+  bool binary = false;
+  bool allow_open = false;
+  bool quiet = false;
+  bool show_progress = false;        // stderr is a terminal and not --quiet
+};
+
 // Prints the model facts as JSON on stdout.
 int run_info(const InfoOptions& options);
+
+// Meshes the inputs and writes the mesh (and the report); prints a summary on stderr.
+int run_mesh(const MeshCommandOptions& options);
 
 }  // namespace tetpress::app

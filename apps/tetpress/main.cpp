@@ -3,9 +3,13 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+#include <unistd.h>
 
 #include <exception>
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "tetpress/errors.hpp"
@@ -17,13 +21,35 @@ void report_error(const std::string& message) { std::cerr << "tetpress: error: "
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"tetpress: tetrahedral meshes of single- and multi-region boundary models"};
+  CLI::App app{"tetpress: tetrahedral meshes of single- and multi-region boundary models",
+               "tetpress"};
   app.set_version_flag("--version", "tetpress 0.1.0");
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
   bool quiet = false;
   bool verbose = false;
+  int threads = 0;
   app.add_flag("-q,--quiet", quiet, "Print errors only");
   app.add_flag("-v,--verbose", verbose, "Print debugging detail");
+  app.add_option("-j,--threads", threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+
+  tetpress::app::MeshCommandOptions mesh;
+  app.add_option("INPUT", mesh.inputs,
+                 "Boundary model: one or more closed surfaces (.obj .off .stl .ply), or one .msh or .json");
+  app.add_option("-o,--output", mesh.output, "Output mesh: .msh | .mesh | .vtu | .node (by extension)");
+  app.add_option("-l,--max-level", mesh.max_level, "Finest bisection level")->check(CLI::Range(0, 60));
+  app.add_option("-e,--edge-length", mesh.edge_length,
+                 "Finest edge length: absolute, or a percentage of the bbox diagonal (\"1%\"); default 1%");
+  app.add_option("--min-level", mesh.min_level, "Refine every tet at least this far")->check(CLI::Range(0, 60));
+  app.add_option("--coarse-cell", mesh.coarse_cell, "Side of a level-0 cube (default: longest bbox side / 4)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--report", mesh.report, "Write the JSON report to this file");
+  app.add_option("--stop-after", mesh.stop_after, "Write the mesh of this stage and stop: grid | dmesh | compress")
+      ->check(CLI::IsMember({"grid", "dmesh", "compress", "finish"}));
+  app.add_option("--msh-version", mesh.msh_version, "MSH version for .msh output: 4.1 or 2.2")
+      ->check(CLI::IsMember({"4.1", "2.2"}));
+  app.add_flag("--binary", mesh.binary, "Binary MSH output");
+  app.add_flag("--allow-open", mesh.allow_open, "Mesh models whose regions are not closed (winding numbers)");
+  app.get_option("--max-level")->excludes(app.get_option("--edge-length"));
 
   tetpress::app::InfoOptions info;
   CLI::App* info_command = app.add_subcommand("info", "Print the facts of a boundary model as JSON");
@@ -32,13 +58,16 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    if (!info_command->parsed()) {
+      if (mesh.inputs.empty()) throw CLI::RequiredError("INPUT");
+      if (mesh.output.empty()) throw CLI::RequiredError("--output");
+    }
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     report_error(e.what());
-    std::cerr << "Run 'tetpress --help' for usage.\n";
     return 2;
   }
 
@@ -46,9 +75,14 @@ int main(int argc, char** argv) {
   logger->set_pattern("tetpress: %l: %v");
   logger->set_level(quiet ? spdlog::level::err : (verbose ? spdlog::level::debug : spdlog::level::info));
   spdlog::set_default_logger(logger);
+  std::optional<tbb::global_control> thread_limit;
+  if (threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
 
   try {
     if (info_command->parsed()) return tetpress::app::run_info(info);
+    mesh.quiet = quiet;
+    mesh.show_progress = !quiet && ::isatty(STDERR_FILENO) == 1;
+    return tetpress::app::run_mesh(mesh);
   } catch (const tetpress::InvalidInput& e) {
     report_error(e.what());
     return 2;
@@ -59,5 +93,4 @@ int main(int argc, char** argv) {
     report_error(std::string("internal failure: ") + e.what());
     return 1;
   }
-  return 1;
 }

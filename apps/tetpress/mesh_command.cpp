@@ -1,0 +1,179 @@
+// `tetpress INPUT... -o OUT`: reads and checks the model, runs the pipeline, writes the mesh
+// and the JSON report (both atomically) and prints a short summary on stderr.
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "commands.hpp"
+#include "model_json.hpp"
+#include "tetpress/errors.hpp"
+#include "tetpress/io.hpp"
+#include "tetpress/model_check.hpp"
+#include "tetpress/pipeline.hpp"
+#include "tetpress/quality.hpp"
+#include "tetpress/writers.hpp"
+
+namespace tetpress::app {
+namespace {
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+void require_known_output(const std::filesystem::path& output) {
+  const std::string ext = lower_extension(output);
+  if (ext != ".msh" && ext != ".mesh" && ext != ".vtu" && ext != ".node" && ext != ".ele")
+    throw InvalidInput(fmt::format("{}: unsupported output format '{}' (supported: .msh, .mesh, .vtu, .node/.ele)",
+                                   output.string(), ext));
+  const std::filesystem::path folder = output.has_parent_path() ? output.parent_path() : ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec))
+    throw IoError(fmt::format("{}: the folder {} does not exist", output.string(), folder.string()));
+}
+
+PipelineStage parse_stage(const std::string& name) {
+  if (name == "grid") return PipelineStage::grid;
+  if (name == "dmesh") return PipelineStage::dmesh;
+  if (name == "compress") return PipelineStage::compress;
+  if (name == "finish") return PipelineStage::finish;
+  throw InvalidInput(fmt::format("--stop-after {}: expected grid, dmesh, compress or finish", name));
+}
+
+// "0.02" in model units, or "1%" of the bbox diagonal.
+double parse_edge_length(const std::string& text, double diagonal) {
+  if (text.empty()) return 0.0;
+  const bool percent = text.back() == '%';
+  const std::string number = percent ? text.substr(0, text.size() - 1) : text;
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(number, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != number.size() || number.empty() || !std::isfinite(value) || value <= 0.0)
+    throw InvalidInput(fmt::format("--edge-length {}: expected a positive length or a percentage like 1%", text));
+  return percent ? value / 100.0 * diagonal : value;
+}
+
+void write_text_atomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path temporary = path.string() + ".tmp-tetpress";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(temporary, ec);
+      throw IoError(fmt::format("{}: cannot write file", path.string()));
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    std::filesystem::remove(temporary, ec);
+    throw IoError(fmt::format("{}: cannot write file", path.string()));
+  }
+}
+
+nlohmann::json quality_json(const QualitySummary& q) {
+  nlohmann::json regions = nlohmann::json::array();
+  for (const RegionQuality& r : q.regions)
+    regions.push_back({{"region", r.region}, {"tets", r.tets}, {"volume", r.volume}, {"min_dihedral_deg", r.min_dihedral_deg}});
+  return {{"vertices", q.n_vertices},
+          {"tets", q.n_tets},
+          {"min_dihedral_deg", q.min_dihedral_deg},
+          {"max_dihedral_deg", q.max_dihedral_deg},
+          {"dihedral_histogram_10deg", q.dihedral_histogram},
+          {"min_dihedral_histogram_10deg", q.min_dihedral_histogram},
+          {"tets_min_dihedral_below_5_10_15_20", q.n_min_dihedral_below},
+          {"tets_max_dihedral_above_160", q.n_max_dihedral_above_160},
+          {"min_radius_ratio", q.min_radius_ratio},
+          {"mean_radius_ratio", q.mean_radius_ratio},
+          {"inverted", q.n_inverted},
+          {"zero_volume", q.n_zero_volume},
+          {"total_volume", q.total_volume},
+          {"regions", regions}};
+}
+
+}  // namespace
+
+int run_mesh(const MeshCommandOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  require_known_output(options.output);
+  const PipelineStage stop_after = parse_stage(options.stop_after);
+
+  BoundaryModel model = read_boundary_model(options.inputs);
+  ModelCheckOptions check_options;
+  check_options.allow_open = options.allow_open;
+  const ModelCheck check = check_model(model, check_options);
+  for (const std::string& warning : check.warnings) spdlog::warn("{}", warning);
+
+  MeshOptions mesh_options;
+  mesh_options.max_level = options.max_level;
+  mesh_options.edge_length = parse_edge_length(options.edge_length, check.bbox.diagonal());
+  mesh_options.min_level = options.min_level;
+  mesh_options.coarse_cell = options.coarse_cell;
+  mesh_options.stop_after = stop_after;
+
+  ProgressFn progress;
+  if (options.show_progress) {
+    progress = [](const std::string& stage, double fraction) {
+      std::cerr << fmt::format("\rtetpress: {:<10} {:5.1f}%", stage, 100.0 * fraction) << (fraction >= 1.0 ? "\n" : "")
+                << std::flush;
+    };
+  }
+  const PipelineResult result = run_pipeline(model, mesh_options, progress);
+  const QualitySummary quality = summarize_quality(result.mesh);
+  if (quality.n_inverted > 0 || quality.n_zero_volume > 0 || quality.n_nonpositive > 0)
+    throw MeshingFailed(fmt::format("{} inverted and {} zero-volume tets: refusing to write them", quality.n_inverted,
+                                    quality.n_zero_volume));
+
+  WriteOptions write_options;
+  write_options.msh_version = options.msh_version;
+  write_options.binary = options.binary;
+  write_tet_mesh(options.output, result.mesh, write_options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (!options.report.empty()) {
+    nlohmann::json timings = nlohmann::json::object();
+    for (const StageTiming& timing : result.stats.timings) timings[timing.stage] = timing.seconds;
+    const PipelineStats& stats = result.stats;
+    const nlohmann::json report = {
+        {"tetpress_version", "0.1.0"},
+        {"input", model_facts_json(model, check)},
+        {"options",
+         {{"max_level", stats.max_level},
+          {"finest_edge_length", stats.finest_edge_length},
+          {"coarse_cell", stats.coarse_cell},
+          {"min_level", options.min_level},
+          {"stop_after", options.stop_after},
+          {"output", options.output.string()}}},
+        {"grid", {{"tets", stats.grid_tets}, {"vertices", stats.grid_vertices}, {"split_diamonds", stats.grid_split_diamonds}}},
+        {"quality", quality_json(quality)},
+        {"seconds", timings},
+        {"total_seconds", seconds},
+        {"tets_per_second", seconds > 0.0 ? static_cast<double>(quality.n_tets) / seconds : 0.0}};
+    write_text_atomically(options.report, report.dump(1) + "\n");
+  }
+
+  if (!options.quiet) {
+    std::cerr << fmt::format("tetpress: wrote {} ({} tets, {} vertices) in {:.2f} s\n", options.output.string(),
+                             quality.n_tets, quality.n_vertices, seconds);
+    std::cerr << fmt::format("tetpress: dihedral angles {:.2f}..{:.2f} deg, radius ratio min {:.3f}, inverted {}\n",
+                             quality.min_dihedral_deg, quality.max_dihedral_deg, quality.min_radius_ratio,
+                             quality.n_inverted);
+  }
+  return 0;
+}
+
+}  // namespace tetpress::app
