@@ -1,1 +1,4 @@
-# tests of this stage: tetpress_test(...)
+# Multi-region readers: MSH 4.1 (ASCII, binary), patch manifests, nested closed surfaces.
+tetpress_test(io_model
+  SOURCES test_msh.cpp test_shared_models.cpp test_manifest.cpp test_combine.cpp
+  DEPS tetpress_io)
