@@ -34,10 +34,7 @@ struct PointTriangleResult {
 PointTriangleResult closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b,
                                               const Vec3& c);
 
-// Solid angle (steradians, signed: positive when p sees the triangle's back, i.e. p lies on the
-// side its right-hand-rule normal points away from) of triangle (a, b, c) seen from p
-// (Van Oosterom & Strackee).
-double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+// (The signed solid angle of a triangle, solid_angle(), is in geometry.hpp.)
 
 struct WindingParams {
   double beta = 2.0;         // a tree node is "far" when distance > beta * node radius (>0);
@@ -73,7 +70,8 @@ class WindingNumbers {
 enum class DistanceStructure : uint8_t { octree, bvh };
 
 struct DistanceParams {
-  DistanceStructure structure = DistanceStructure::octree;  // the paper's octree, or a BVH
+  // The paper's octree, or a BVH (default: measured 1.7-2.2x faster, bench/distance).
+  DistanceStructure structure = DistanceStructure::bvh;
   int max_leaf_triangles = 8;  // octree: split a leaf holding more triangles than this
   int max_depth = 12;          // octree: maximum depth (root = 0), stops endless splitting
   double root_growth = 1e-3;   // octree root = cubified bbox grown by this fraction of its side
@@ -87,7 +85,8 @@ struct NearestResult {
   int32_t triangle = -1;
   TriangleFeature feature;
   // nearest(): the region containing p (0 = exterior). nearest_between(p, a, b): a or b, the
-  // side of the a|b interface p lies on (-1 when p lies on it or no such triangle exists).
+  // side of the a|b interface p lies on (-1 when p lies on it, exactly in the plane beyond an
+  // open interface's boundary, or no such triangle exists).
   int32_t region = 0;
   // nearest(): true when the pseudo-normals left the side ambiguous (p on the surface, or a
   // non-manifold / pinched feature) and the region came from the winding numbers.
@@ -136,7 +135,7 @@ struct SelfIntersectionReport {
 };
 
 // Pairs of intersecting triangles (pairs sharing an edge are not tested), using a BVH for
-// candidates and orientation predicates (double precision) for the triangle-triangle test.
+// candidates and exact orientation predicates (filtered) for the triangle-triangle test.
 SelfIntersectionReport count_self_intersections(const BoundaryModel& model,
                                                 int max_examples = 10);
 

@@ -1,2 +1,5 @@
 # Exact point-to-boundary distances (octree), sides, winding numbers, self-intersections.
-tetpress_stage(distance SOURCES placeholder.cpp DEPS tetpress_core TBB::tbb)
+tetpress_stage(distance
+  SOURCES point_triangle.cpp bvh.cpp boundary_distance.cpp winding_numbers.cpp
+          self_intersections.cpp
+  DEPS tetpress_core TBB::tbb)

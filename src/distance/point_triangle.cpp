@@ -1,5 +1,5 @@
 // Exact closest point of a triangle to a point (Voronoi regions of the triangle's plane),
-// and the signed solid angle of a triangle (Van Oosterom & Strackee).
+// robust for needle and zero-area triangles (nearest edge).
 #include <cmath>
 
 #include "tetpress/distance.hpp"
@@ -78,18 +78,6 @@ PointTriangleResult closest_point_on_triangle(const Vec3& p, const Vec3& a, cons
   // Face interior: orthogonal projection onto the plane.
   const Vec3 q = p - (dot(ap, n) / n2) * n;
   return make(p, q, FeatureKind::face, 0);
-}
-
-double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 x = a - p;
-  const Vec3 y = b - p;
-  const Vec3 z = c - p;
-  const double lx = norm(x);
-  const double ly = norm(y);
-  const double lz = norm(z);
-  const double det = dot(x, cross(y, z));
-  const double den = lx * ly * lz + dot(x, y) * lz + dot(y, z) * lx + dot(z, x) * ly;
-  return 2.0 * std::atan2(det, den);
 }
 
 }  // namespace tetpress

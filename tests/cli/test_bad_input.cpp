@@ -19,7 +19,9 @@ void expect_refused(const std::vector<std::string>& args, const std::string& mus
   ASSERT_FALSE(result.err.empty());
   EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
   EXPECT_NE(result.err.find(must_name), std::string::npos) << result.err;
-  if (!must_say.empty()) EXPECT_NE(result.err.find(must_say), std::string::npos) << result.err;
+  if (!must_say.empty()) {
+    EXPECT_NE(result.err.find(must_say), std::string::npos) << result.err;
+  }
 }
 
 void expect_info_refuses(const ScratchDir& dir, const std::string& name, const std::string& content,

@@ -1,1 +1,3 @@
 # tests of this stage: tetpress_test(...)
+tetpress_test(distance SOURCES test_distance.cpp test_models_regression.cpp test_models.cpp
+              DEPS tetpress_distance nlohmann_json::nlohmann_json TBB::tbb)

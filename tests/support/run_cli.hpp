@@ -65,21 +65,24 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
-// Runs `program args...` with stdin from /dev/null.
+// Runs `program args...` with stdin from /dev/null. Strings are built with append():
+// GCC 12 warns falsely (-Wrestrict) on `"literal" + std::string&&` at -O3.
 inline ProcessResult run_process(const std::string& program, const std::vector<std::string>& args) {
   static int counter = 0;
-  const auto base = std::filesystem::temp_directory_path() /
-                    ("tetpress-run-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  std::string base = (std::filesystem::temp_directory_path() / "tetpress-run-").string();
+  base.append(std::to_string(::getpid())).append("-").append(std::to_string(counter++));
+  const std::string out_path = std::string(base).append(".out");
+  const std::string err_path = std::string(base).append(".err");
   std::string command = shell_quote(program);
-  for (const std::string& arg : args) command += " " + shell_quote(arg);
-  command += " </dev/null >" + shell_quote(base.string() + ".out") + " 2>" + shell_quote(base.string() + ".err");
+  for (const std::string& arg : args) command.append(" ").append(shell_quote(arg));
+  command.append(" </dev/null >").append(shell_quote(out_path)).append(" 2>").append(shell_quote(err_path));
   const int raw = std::system(command.c_str());
   ProcessResult result;
   result.exit_status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + (WIFSIGNALED(raw) ? WTERMSIG(raw) : 0);
-  result.out = slurp(base.string() + ".out");
-  result.err = slurp(base.string() + ".err");
-  std::filesystem::remove(base.string() + ".out");
-  std::filesystem::remove(base.string() + ".err");
+  result.out = slurp(out_path);
+  result.err = slurp(err_path);
+  std::filesystem::remove(out_path);
+  std::filesystem::remove(err_path);
   return result;
 }
 

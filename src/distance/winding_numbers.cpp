@@ -1,0 +1,182 @@
+// Per-region generalized winding numbers: exact sums of solid angles, and a hierarchical
+// evaluation over a BVH with per-region dipole + first-order moments far away (Barill et al. 2018).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "distance/bvh.hpp"
+#include "distance/model_check.hpp"
+#include "tetpress/distance.hpp"
+
+namespace tetpress {
+
+struct WindingNumbers::Impl {
+  WindingParams params;
+  int32_t slots = 1;
+  // Triangles in BVH order.
+  std::vector<std::array<Vec3, 3>> corners;
+  std::vector<RegionPair> regions;
+  // Nodes.
+  std::vector<int32_t> first_child;  // -1 for a leaf
+  std::vector<int32_t> begin, end;
+  std::vector<Vec3> center;
+  std::vector<double> radius;
+  std::vector<Vec3> dipole;  // node * slots + region: sum of signed half area vectors
+  // node * slots + region: first moment M_ij = sum of signed av_i (centroid - center)_j.
+  std::vector<std::array<double, 9>> moment;
+
+  void add_exact(const Vec3& p, int32_t b, int32_t e, std::span<double> w) const {
+    for (int32_t i = b; i < e; ++i) {
+      const auto& c = corners[i];
+      const double om = solid_angle(p, c[0], c[1], c[2]);
+      w[regions[i].from] += om;
+      w[regions[i].to] -= om;
+    }
+  }
+};
+
+WindingNumbers::WindingNumbers(const BoundaryModel& model, const WindingParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.params = params;
+  m.slots = detail::check_model(model);
+  const std::size_t n = model.triangles.size();
+  std::vector<Box3> boxes(n);
+  for (std::size_t t = 0; t < n; ++t) {
+    for (const int32_t v : model.triangles[t]) boxes[t].extend(model.vertices[v]);
+  }
+  const detail::Bvh bvh = detail::build_bvh(boxes, params.max_leaf_triangles);
+  m.corners.resize(n);
+  m.regions.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& tri = model.triangles[bvh.order[i]];
+    m.corners[i] = {model.vertices[tri[0]], model.vertices[tri[1]], model.vertices[tri[2]]};
+    m.regions[i] = model.triangle_regions[bvh.order[i]];
+  }
+  const std::size_t nn = bvh.nodes.size();
+  m.first_child.resize(nn);
+  m.begin.resize(nn);
+  m.end.resize(nn);
+  m.center.resize(nn);
+  m.radius.resize(nn);
+  m.dipole.assign(nn * static_cast<std::size_t>(m.slots), Vec3{});
+  m.moment.assign(nn * static_cast<std::size_t>(m.slots), std::array<double, 9>{});
+  for (std::size_t k = 0; k < nn; ++k) {
+    const auto& node = bvh.nodes[k];
+    m.first_child[k] = node.first_child;
+    m.begin[k] = node.begin;
+    m.end[k] = node.end;
+    Vec3 weighted;
+    double area = 0.0;
+    Vec3* dip = &m.dipole[k * static_cast<std::size_t>(m.slots)];
+    for (int32_t i = node.begin; i < node.end; ++i) {
+      const auto& c = m.corners[i];
+      const Vec3 av = 0.5 * triangle_area_vector(c[0], c[1], c[2]);
+      const double a = norm(av);
+      weighted += (a / 3.0) * (c[0] + c[1] + c[2]);
+      area += a;
+      dip[m.regions[i].from] += av;
+      dip[m.regions[i].to] -= av;
+    }
+    const Vec3 ctr = area > 0.0 ? weighted / area : node.box.center();
+    auto* mom = &m.moment[k * static_cast<std::size_t>(m.slots)];
+    for (int32_t i = node.begin; i < node.end; ++i) {
+      const auto& c = m.corners[i];
+      const Vec3 av = 0.5 * triangle_area_vector(c[0], c[1], c[2]);
+      const Vec3 g = (c[0] + c[1] + c[2]) / 3.0 - ctr;
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+          mom[m.regions[i].from][3 * a + b] += av[a] * g[b];
+          mom[m.regions[i].to][3 * a + b] -= av[a] * g[b];
+        }
+      }
+    }
+    double r2 = 0.0;
+    for (int32_t i = node.begin; i < node.end; ++i) {
+      for (const Vec3& v : m.corners[i]) r2 = std::max(r2, squared_norm(v - ctr));
+    }
+    m.center[k] = ctr;
+    m.radius[k] = std::sqrt(r2);
+  }
+}
+
+WindingNumbers::~WindingNumbers() = default;
+WindingNumbers::WindingNumbers(WindingNumbers&&) noexcept = default;
+WindingNumbers& WindingNumbers::operator=(WindingNumbers&&) noexcept = default;
+
+int32_t WindingNumbers::region_slots() const { return impl_->slots; }
+
+void WindingNumbers::exact(const Vec3& p, std::span<double> w) const {
+  std::fill(w.begin(), w.end(), 0.0);
+  impl_->add_exact(p, 0, static_cast<int32_t>(impl_->corners.size()), w);
+  for (double& x : w) x *= 0.25 * std::numbers::inv_pi;
+}
+
+void WindingNumbers::fast(const Vec3& p, std::span<double> w) const {
+  const Impl& m = *impl_;
+  if (m.params.beta <= 0.0 || m.first_child.empty()) {
+    exact(p, w);
+    return;
+  }
+  std::fill(w.begin(), w.end(), 0.0);
+  const double beta2 = m.params.beta * m.params.beta;
+  int32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const int32_t k = stack[--top];
+    const Vec3 d = m.center[k] - p;
+    const double d2 = squared_norm(d);
+    const double r = m.radius[k];
+    if (d2 > beta2 * r * r) {
+      // Omega ~ G(d).D + sum_ij J_ij(d) M_ij with G(r) = r/|r|^3 and its Jacobian
+      // J = I/|r|^3 - 3 r r^T/|r|^5 (d = center - p): dipole plus first-order correction.
+      const double inv3 = 1.0 / (d2 * std::sqrt(d2));
+      const double inv5 = inv3 / d2;
+      const std::size_t base = static_cast<std::size_t>(k) * static_cast<std::size_t>(m.slots);
+      for (int32_t s = 0; s < m.slots; ++s) {
+        const Vec3& dip = m.dipole[base + s];
+        const auto& mm = m.moment[base + s];
+        const double trace = mm[0] + mm[4] + mm[8];
+        const double dmd = d.x * (mm[0] * d.x + mm[1] * d.y + mm[2] * d.z) +
+                           d.y * (mm[3] * d.x + mm[4] * d.y + mm[5] * d.z) +
+                           d.z * (mm[6] * d.x + mm[7] * d.y + mm[8] * d.z);
+        w[s] += dot(d, dip) * inv3 + trace * inv3 - 3.0 * dmd * inv5;
+      }
+    } else if (m.first_child[k] < 0) {
+      m.add_exact(p, m.begin[k], m.end[k], w);
+    } else {
+      stack[top++] = m.first_child[k] + 1;
+      stack[top++] = m.first_child[k];
+    }
+  }
+  for (double& x : w) x *= 0.25 * std::numbers::inv_pi;
+}
+
+namespace {
+int32_t pick_region(std::span<const double> w) {
+  int32_t best = 0;
+  double best_w = 0.5;
+  for (std::size_t r = 1; r < w.size(); ++r) {
+    if (w[r] > best_w) {
+      best_w = w[r];
+      best = static_cast<int32_t>(r);
+    }
+  }
+  return best;
+}
+}  // namespace
+
+int32_t WindingNumbers::region_of(const Vec3& p) const {
+  std::vector<double> w(static_cast<std::size_t>(impl_->slots));
+  fast(p, w);
+  return pick_region(w);
+}
+
+int32_t WindingNumbers::region_of_exact(const Vec3& p) const {
+  std::vector<double> w(static_cast<std::size_t>(impl_->slots));
+  exact(p, w);
+  return pick_region(w);
+}
+
+}  // namespace tetpress

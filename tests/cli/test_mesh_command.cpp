@@ -1,0 +1,120 @@
+// The mesh command end to end: the grid stage written in every format and judged by
+// ../shared/tools/tetquality, the report agreeing with it, and refusals that leave no file.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/run_cli.hpp"
+
+namespace tetpress::testing {
+namespace {
+
+const std::string data_dir = TETPRESS_DATA_DIR;
+
+nlohmann::json tetquality(const std::vector<std::string>& args) {
+  const ProcessResult result = run_process(TETPRESS_TETQUALITY, args);
+  EXPECT_EQ(result.exit_status, 0) << result.err;
+  return nlohmann::json::parse(result.out);
+}
+
+TEST(MeshCommand, GridStageOfSpotIsAConformingMaubachGridInEveryFormat) {
+  const ScratchDir dir("grid");
+  for (const std::string name : {"grid.msh", "grid.mesh", "grid.vtu"}) {
+    SCOPED_TRACE(name);
+    const auto out = dir.file(name);
+    const auto report_path = dir.file(name + ".json");
+    const ProcessResult run = run_tetpress({data_dir + "/single/spot.obj", "-o", out.string(), "-l", "9",
+                                            "--stop-after", "grid", "--report", report_path.string(), "-q"});
+    ASSERT_EQ(run.exit_status, 0) << run.err;
+    EXPECT_TRUE(run.err.empty()) << run.err;  // --quiet
+    const nlohmann::json q = tetquality({out.string()});
+    const nlohmann::json report = nlohmann::json::parse(slurp(report_path));
+    EXPECT_EQ(q["n_inverted"], 0);
+    EXPECT_EQ(q["n_zero_volume"], 0);
+    EXPECT_EQ(q["n_faces_shared_by_more_than_two_tets"], 0);
+    EXPECT_EQ(q["n_duplicate_tets"], 0);
+    EXPECT_EQ(q["n_unreferenced_vertices"], 0);
+    EXPECT_EQ(q["n_folded_faces"], 0);
+    EXPECT_EQ(q["n_exterior_boundary_edges_not_shared_by_two_faces"], 0);
+    EXPECT_NEAR(q["min_dihedral_deg"].get<double>(), 45.0, 1e-9);
+    EXPECT_NEAR(q["max_dihedral_deg"].get<double>(), 120.0, 1e-9);
+    // The report agrees with the evaluator.
+    EXPECT_EQ(report["quality"]["tets"], q["n_tets"]);
+    EXPECT_EQ(report["quality"]["vertices"], q["n_vertices"]);
+    EXPECT_NEAR(report["quality"]["min_dihedral_deg"].get<double>(), q["min_dihedral_deg"].get<double>(), 0.01);
+    EXPECT_NEAR(report["quality"]["max_dihedral_deg"].get<double>(), q["max_dihedral_deg"].get<double>(), 0.01);
+    EXPECT_NEAR(report["quality"]["total_volume"].get<double>(), q["total_volume"].get<double>(),
+                1e-9 * q["total_volume"].get<double>());
+    EXPECT_EQ(report["options"]["max_level"], 9);
+  }
+}
+
+TEST(MeshCommand, EdgeLengthChoosesTheLevel) {
+  const ScratchDir dir("grid");
+  const auto report_path = dir.file("r.json");
+  const ProcessResult run = run_tetpress({data_dir + "/single/spot.obj", "-o", dir.file("g.vtu").string(), "-e", "4%",
+                                          "--stop-after", "grid", "--report", report_path.string(), "-q"});
+  ASSERT_EQ(run.exit_status, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(report_path));
+  const double diagonal = report["input"]["bbox"]["diagonal"].get<double>();
+  const double finest = report["options"]["finest_edge_length"].get<double>();
+  EXPECT_LE(finest, 0.04 * diagonal);
+  EXPECT_GT(finest, 0.04 * diagonal / 2.0);  // the coarsest level that is fine enough
+}
+
+TEST(MeshCommand, SameBytesForOneAndTwoThreads) {
+  const ScratchDir dir("grid");
+  const auto one = dir.file("one.msh");
+  const auto two = dir.file("two.msh");
+  for (const auto& [out, threads] : {std::pair{one, "1"}, std::pair{two, "2"}}) {
+    const ProcessResult run = run_tetpress({data_dir + "/multi/boxes_sphere/multi.json", "-o", out.string(), "-l", "10",
+                                            "--stop-after", "grid", "-j", threads, "-q"});
+    ASSERT_EQ(run.exit_status, 0) << run.err;
+  }
+  EXPECT_EQ(slurp(one), slurp(two));
+}
+
+void expect_refused_without_output(const std::vector<std::string>& args, const std::filesystem::path& output,
+                                   const std::string& must_say) {
+  const ProcessResult result = run_tetpress(args);
+  EXPECT_EQ(result.exit_status, 2) << result.err;
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  EXPECT_NE(result.err.find(must_say), std::string::npos) << result.err;
+  EXPECT_FALSE(std::filesystem::exists(output));
+  for (const auto& entry : std::filesystem::directory_iterator(output.parent_path()))
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+TEST(MeshCommand, OpenSurfaceIsRefusedNamingTheRegionAndTheOpenEdges) {
+  const ScratchDir dir("open");
+  // A tetrahedron with one face missing: 3 open edges.
+  const auto input = dir.write("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n");
+  const auto out = dir.file("out.msh");
+  expect_refused_without_output({input.string(), "-o", out.string(), "--stop-after", "grid"}, out, "3 open edge");
+}
+
+TEST(MeshCommand, BadInputLeavesNoOutputFile) {
+  const ScratchDir dir("bad");
+  const auto input = dir.write("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  const auto out = dir.file("out.msh");
+  expect_refused_without_output({input.string(), "-o", out.string(), "--stop-after", "grid"}, out, input.string());
+}
+
+TEST(MeshCommand, BadUsageExitsWithTwo) {
+  const ScratchDir dir("usage");
+  const std::string spot = data_dir + "/single/spot.obj";
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{spot}, {"-o", dir.file("x.msh").string()}, {spot, "-o", dir.file("x.stl").string()},
+        {spot, "-o", dir.file("x.msh").string(), "-l", "3", "-e", "1%"},
+        {spot, "-o", dir.file("x.msh").string(), "-e", "-1"},
+        {spot, "-o", dir.file("x.msh").string(), "--stop-after", "nowhere"},
+        {spot, "-o", (dir.path() / "no" / "such" / "x.msh").string()}, {"--no-such-flag"}}) {
+    const ProcessResult result = run_tetpress(args);
+    EXPECT_EQ(result.exit_status, 2) << args.back() << ": " << result.err;
+    EXPECT_FALSE(result.err.empty());
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.msh")));
+}
+
+}  // namespace
+}  // namespace tetpress::testing
