@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "model_json.hpp"
+#include "tetpress/distance.hpp"
 #include "tetpress/io.hpp"
 #include "tetpress/model_check.hpp"
 
@@ -14,7 +15,11 @@ int run_info(const InfoOptions& options) {
   ModelCheckOptions check_options;
   check_options.allow_open = true;  // report, don't refuse
   const ModelCheck check = check_model(model, check_options);
-  std::cout << model_facts_json(model, check).dump(1) << '\n';
+  nlohmann::json facts = model_facts_json(model, check);
+  const SelfIntersectionReport crossings = count_self_intersections(model);
+  facts["defects"]["self_intersecting_pairs"] = crossings.disjoint_pairs;
+  facts["defects"]["self_intersecting_pairs_sharing_a_vertex"] = crossings.vertex_sharing_pairs;
+  std::cout << facts.dump(1) << '\n';
   return 0;
 }
 

@@ -30,6 +30,7 @@ struct SingleFacts {
   int vertices;
   int triangles;
   int pinched;
+  int crossings;  // intersecting triangle pairs that share no vertex
 };
 
 class InfoSingle : public ::testing::TestWithParam<SingleFacts> {};
@@ -53,15 +54,16 @@ TEST_P(InfoSingle, ReportsTheDataReadmeFacts) {
   EXPECT_EQ(info["defects"]["duplicate_triangles"], 0);
   EXPECT_EQ(info["defects"]["unreferenced_vertices"], 0);
   EXPECT_EQ(info["defects"]["flipped_surfaces"], 0);
+  EXPECT_EQ(info["defects"]["self_intersecting_pairs"], facts.crossings);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedModels, InfoSingle,
-                         ::testing::Values(SingleFacts{"cheburashka.obj", 6669, 13334, 0},
-                                           SingleFacts{"cow.obj", 2903, 5804, 1},
-                                           SingleFacts{"fandisk.obj", 6475, 12946, 0},
-                                           SingleFacts{"homer.obj", 6002, 12000, 0},
-                                           SingleFacts{"rocker-arm.obj", 10044, 20088, 0},
-                                           SingleFacts{"spot.obj", 2930, 5856, 0}),
+                         ::testing::Values(SingleFacts{"cheburashka.obj", 6669, 13334, 0, 0},
+                                           SingleFacts{"cow.obj", 2903, 5804, 1, 71},
+                                           SingleFacts{"fandisk.obj", 6475, 12946, 0, 0},
+                                           SingleFacts{"homer.obj", 6002, 12000, 0, 0},
+                                           SingleFacts{"rocker-arm.obj", 10044, 20088, 0, 0},
+                                           SingleFacts{"spot.obj", 2930, 5856, 0, 0}),
                          [](const auto& param) {
                            std::string name = param.param.file.substr(0, param.param.file.find('.'));
                            for (char& c : name)
@@ -93,6 +95,8 @@ void expect_multi_facts(const nlohmann::json& info, const MultiFacts& facts) {
   EXPECT_TRUE(info["closed"].get<bool>());
   EXPECT_EQ(info["defects"]["non_manifold_edges"], facts.junction_edges);
   EXPECT_EQ(info["defects"]["pinched_vertices"], 0);
+  EXPECT_EQ(info["defects"]["self_intersecting_pairs"], 0);
+  EXPECT_EQ(info["defects"]["self_intersecting_pairs_sharing_a_vertex"], 0);
   ASSERT_EQ(info["regions"].size(), facts.regions.size());
   for (const RegionFact& expected : facts.regions) {
     const auto& r = region(info, expected.id);
