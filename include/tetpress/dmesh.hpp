@@ -1,0 +1,110 @@
+// The d-mesh (paper §4, DESIGN §5, single region): the enveloped set of a grid under a
+// signed distance, the tets incident to it, the marked vertices, and the inadequate-edge passes.
+#pragma once
+
+// How it works
+// ------------
+// Enveloped set E. A grid vertex i is enveloped when phi_i < 0 and every edge neighbour j has
+// phi_j <= -((1 - f) / f) * phi_i, f = envelope_fraction (f = 0.25: phi_j <= -3 phi_i, so with
+// linear interpolation every incident edge is at least 25% inside the model). Vertices forced
+// into E by the passes below stay in E.
+//
+// d-mesh. Every tet with a vertex in E is kept; all other tets are discarded. A vertex of a
+// kept tet that is not in E is *marked* (it will be pushed onto the model's surface). So no
+// kept tet has four marked vertices.
+//
+// Inadequate. (a) an internal edge of the d-mesh (on no d-mesh boundary face, so its whole
+// star is kept) with both ends marked; (b) a d-mesh boundary edge with more than two d-mesh
+// boundary faces; (c) a d-mesh boundary vertex whose boundary faces form more than one
+// edge-connected fan. The d-mesh boundary includes faces of kept tets on the grid's own
+// boundary.
+//
+// Passes. The first pass bisects every edge of kind (a) and (b) at its midpoint in the whole
+// grid (each tet (a, b, c, d) around edge a-b becomes (m, b, c, d) and (a, m, c, d): positive
+// orientation and conformity are kept; a tet around several such edges is split by them in
+// increasing edge order, the same order on every side of a face); the midpoint of an edge of
+// kind (a) is forced into E. Each later pass forces one end of every remaining inadequate edge
+// into E (see EnvelopeRule) and every non-manifold vertex itself. After each pass E, the
+// d-mesh and the marks are recomputed; the loop ends when nothing is inadequate. Then the
+// d-mesh boundary is a closed 2-manifold surface.
+//
+// Everything is index based (no per-tet heap object) and runs on oneTBB; the result is the
+// same for any thread count.
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "tetpress/geometry.hpp"
+#include "tetpress/tet_mesh.hpp"
+
+namespace tetpress {
+
+// phi_M: signed distance to the model's boundary, model units, negative inside the model.
+// Called concurrently from several threads; must be a pure function of its argument.
+using SignedDistanceFn = std::function<double(const Vec3&)>;
+
+struct DMeshParams {
+  // f in (0, 1): every edge from an enveloped vertex lies at least this fraction inside the
+  // model (in linear interpolation of phi along the edge). Dimensionless. Paper: 25%.
+  double envelope_fraction = 0.25;
+  // Passes (the bisection pass included) before giving up with MeshingFailed.
+  int max_passes = 32;
+  // Which end of an inadequate edge a later pass puts into E.
+  enum class EnvelopeRule {
+    smaller_distance,             // the end with the smaller phi (paper §4); ties: lower index
+    molino_excluded_centroid_phi  // the end whose discarded incident tets have the smaller
+                                  // maximum phi at their centroids (Molino et al. 2003);
+                                  // an end with no discarded tet wins; ties: smaller phi
+  };
+  EnvelopeRule later_pass_rule = EnvelopeRule::smaller_distance;
+};
+
+// What one evaluation of the d-mesh found (evaluation 0 is on the input grid; each pass is
+// followed by one more evaluation, the last one finds nothing).
+struct DMeshPassCounts {
+  int64_t tets = 0;                   // kept tets
+  int64_t enveloped = 0;              // |E| (grid vertices)
+  int64_t marked = 0;                 // marked vertices
+  int64_t boundary_faces = 0;         // d-mesh boundary faces
+  int64_t internal_marked_edges = 0;  // inadequate (a)
+  int64_t nonmanifold_edges = 0;      // inadequate (b)
+  int64_t nonmanifold_vertices = 0;   // inadequate (c)
+};
+
+struct DMeshStats {
+  int passes = 0;                       // passes run (0 when the input was adequate)
+  int64_t edges_bisected = 0;           // in the first pass, (a) and (b) together
+  int64_t internal_edges_bisected = 0;  // of which (a): their midpoints were forced into E
+  int64_t vertices_enveloped_later = 0; // vertices forced into E by the later passes
+  std::vector<DMeshPassCounts> evaluations;  // passes + 1 entries
+  // The final d-mesh (= evaluations.back() without the zero inadequacy counts).
+  int64_t tets = 0;
+  int64_t vertices = 0;
+  int64_t enveloped = 0;
+  int64_t marked = 0;
+  int64_t boundary_faces = 0;
+};
+
+struct DMesh {
+  // The kept tets only, positively oriented; vertices compacted (input order, then the
+  // bisection vertices); tet_region and every int_cell_data array carried from the parent
+  // tet, "level" (added when the grid has none, 0 for input tets) = parent level + 1 for
+  // each bisection a tet went through.
+  TetMesh mesh;
+  std::vector<double> phi;             // per vertex of `mesh`: phi_M
+  std::vector<uint8_t> enveloped;      // per vertex: 1 when in E
+  std::vector<uint8_t> marked;         // per vertex: 1 when marked (= not in E)
+  std::vector<int32_t> source_vertex;  // per vertex: index in the input grid, -1 if made by bisection
+  DMeshStats stats;
+};
+
+// Builds the d-mesh of `grid` (positively oriented tets; int_cell_data "level" optional) for
+// the model with signed distance `phi`. An empty result (no tet kept) means no grid vertex is
+// enveloped: the grid is too coarse for the model. Deterministic for any thread count.
+// Throws InvalidInput on a bad parameter, a tet index out of range, an int_cell_data array of
+// the wrong size, or a non-finite phi; MeshingFailed when inadequate edges or vertices remain
+// after max_passes (the message gives the counts left).
+DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshParams& params = {});
+
+}  // namespace tetpress

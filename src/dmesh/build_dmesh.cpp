@@ -1,0 +1,225 @@
+// build_dmesh: validates the grid, samples phi, runs the bisection pass and the enveloping
+// passes until the d-mesh is adequate, and compacts the kept tets into the result.
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "dmesh/dmesh_internal.hpp"
+#include "tetpress/dmesh.hpp"
+#include "tetpress/errors.hpp"
+
+namespace tetpress {
+namespace {
+
+using dmesh_detail::edge_hi;
+using dmesh_detail::edge_lo;
+using dmesh_detail::Evaluation;
+using dmesh_detail::WorkMesh;
+
+WorkMesh make_work_mesh(const TetMesh& grid, const SignedDistanceFn& phi) {
+  const std::size_t nv = grid.vertices.size();
+  const std::size_t nt = grid.tets.size();
+  if (nv > static_cast<std::size_t>(std::numeric_limits<int32_t>::max() / 2)) {
+    throw InvalidInput("dmesh: grid has too many vertices (" + std::to_string(nv) + ")");
+  }
+  for (std::size_t t = 0; t < nt; ++t) {
+    for (const int32_t v : grid.tets[t]) {
+      if (v < 0 || static_cast<std::size_t>(v) >= nv) {
+        throw InvalidInput("dmesh: tet " + std::to_string(t) + " has vertex index " + std::to_string(v) +
+                           " out of range (" + std::to_string(nv) + " vertices)");
+      }
+    }
+  }
+  if (!grid.tet_region.empty() && grid.tet_region.size() != nt) {
+    throw InvalidInput("dmesh: tet_region has " + std::to_string(grid.tet_region.size()) + " entries for " +
+                       std::to_string(nt) + " tets");
+  }
+  WorkMesh m;
+  m.input_vertices = nv;
+  m.positions = grid.vertices;
+  m.tets = grid.tets;
+  m.region = grid.tet_region.empty() ? std::vector<int32_t>(nt, 1) : grid.tet_region;
+  bool has_level = false;
+  for (const auto& [name, values] : grid.int_cell_data) {
+    if (values.size() != nt) {
+      throw InvalidInput("dmesh: cell data \"" + name + "\" has " + std::to_string(values.size()) +
+                         " entries for " + std::to_string(nt) + " tets");
+    }
+    if (name == "level" && !has_level) {
+      has_level = true;
+      m.level_slot = m.cell_data.size();
+    }
+    m.cell_data.push_back(values);
+  }
+  if (!has_level) {
+    m.level_slot = m.cell_data.size();
+    m.cell_data.emplace_back(nt, 0);
+  }
+  m.phi.assign(nv, 0.0);
+  tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) { m.phi[v] = phi(m.positions[v]); });
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!std::isfinite(m.phi[v])) {
+      throw InvalidInput("dmesh: signed distance is not finite at grid vertex " + std::to_string(v));
+    }
+  }
+  m.forced.assign(nv, 0);
+  m.grid_boundary = dmesh_detail::grid_boundary_vertices(m.tets, nv);
+  return m;
+}
+
+// The end of each inadequate edge that joins E, and the non-manifold vertices; sorted, unique.
+std::vector<int32_t> choose_enveloped(const WorkMesh& mesh, const Evaluation& ev, const SignedDistanceFn& phi,
+                                      DMeshParams::EnvelopeRule rule) {
+  std::vector<uint64_t> edges = ev.internal_marked_edges;
+  edges.insert(edges.end(), ev.nonmanifold_edges.begin(), ev.nonmanifold_edges.end());
+  std::vector<double> score;  // per vertex, for the Molino rule: max phi at excluded centroids
+  if (rule == DMeshParams::EnvelopeRule::molino_excluded_centroid_phi) {
+    std::vector<uint8_t> wanted(mesh.positions.size(), 0);
+    for (const uint64_t e : edges) {
+      wanted[static_cast<std::size_t>(edge_lo(e))] = 1;
+      wanted[static_cast<std::size_t>(edge_hi(e))] = 1;
+    }
+    score.assign(mesh.positions.size(), -std::numeric_limits<double>::infinity());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.tets.size(), 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t t = r.begin(); t != r.end(); ++t) {
+                          if (ev.kept[t] != 0) continue;
+                          const Tet& tet = mesh.tets[t];
+                          bool any = false;
+                          for (const int32_t v : tet) any = any || wanted[static_cast<std::size_t>(v)] != 0;
+                          if (!any) continue;
+                          Vec3 c;
+                          for (const int32_t v : tet) c += mesh.positions[static_cast<std::size_t>(v)];
+                          const double value = phi(0.25 * c);
+                          for (const int32_t v : tet) {
+                            if (wanted[static_cast<std::size_t>(v)] == 0) continue;
+                            std::atomic_ref<double> slot(score[static_cast<std::size_t>(v)]);
+                            double old = slot.load(std::memory_order_relaxed);
+                            while (value > old && !slot.compare_exchange_weak(old, value, std::memory_order_relaxed)) {
+                            }
+                          }
+                        }
+                      });
+  }
+  std::vector<int32_t> chosen(ev.nonmanifold_vertices.begin(), ev.nonmanifold_vertices.end());
+  for (const uint64_t e : edges) {
+    const int32_t a = edge_lo(e), b = edge_hi(e);  // a < b
+    const double pa = mesh.phi[static_cast<std::size_t>(a)], pb = mesh.phi[static_cast<std::size_t>(b)];
+    bool take_a = pa <= pb;
+    if (!score.empty()) {
+      const double sa = score[static_cast<std::size_t>(a)], sb = score[static_cast<std::size_t>(b)];
+      take_a = sa < sb || (sa == sb && pa <= pb);
+    }
+    // A non-manifold edge may have one enveloped end (on the grid's boundary): take the other.
+    if (ev.marked[static_cast<std::size_t>(a)] == 0) take_a = false;
+    if (ev.marked[static_cast<std::size_t>(b)] == 0) take_a = true;
+    chosen.push_back(take_a ? a : b);
+  }
+  std::sort(chosen.begin(), chosen.end());
+  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+  return chosen;
+}
+
+DMesh compact(const WorkMesh& mesh, const Evaluation& ev, const std::vector<std::string>& data_names) {
+  const std::size_t nv = mesh.positions.size();
+  const std::size_t nt = mesh.tets.size();
+  std::vector<int32_t> new_index(nv, -1);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (ev.kept[t] == 0) continue;
+    for (const int32_t v : mesh.tets[t]) new_index[static_cast<std::size_t>(v)] = 0;
+  }
+  DMesh out;
+  int32_t next = 0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (new_index[v] < 0) continue;
+    new_index[v] = next++;
+    out.mesh.vertices.push_back(mesh.positions[v]);
+    out.phi.push_back(mesh.phi[v]);
+    out.enveloped.push_back(ev.enveloped[v]);
+    out.marked.push_back(ev.marked[v]);
+    out.source_vertex.push_back(v < mesh.input_vertices ? static_cast<int32_t>(v) : -1);
+  }
+  for (const std::string& name : data_names) out.mesh.int_cell_data.emplace_back(name, std::vector<int32_t>{});
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (ev.kept[t] == 0) continue;
+    Tet tet = mesh.tets[t];
+    for (int32_t& v : tet) v = new_index[static_cast<std::size_t>(v)];
+    out.mesh.tets.push_back(tet);
+    out.mesh.tet_region.push_back(mesh.region[t]);
+    for (std::size_t d = 0; d < data_names.size(); ++d) out.mesh.int_cell_data[d].second.push_back(mesh.cell_data[d][t]);
+  }
+  return out;
+}
+
+}  // namespace
+
+DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshParams& params) {
+  const double f = params.envelope_fraction;
+  if (!(f > 0.0 && f < 1.0)) {
+    throw InvalidInput("dmesh: envelope_fraction must lie in (0, 1), got " + std::to_string(f));
+  }
+  if (params.max_passes < 0) {
+    throw InvalidInput("dmesh: max_passes must be >= 0, got " + std::to_string(params.max_passes));
+  }
+  if (!phi) throw InvalidInput("dmesh: no signed distance function");
+  const double ratio = (1.0 - f) / f;
+
+  WorkMesh mesh = make_work_mesh(grid, phi);
+  std::vector<std::string> data_names;
+  for (const auto& entry : grid.int_cell_data) data_names.push_back(entry.first);
+  if (mesh.cell_data.size() > data_names.size()) data_names.emplace_back("level");
+
+  DMeshStats stats;
+  Evaluation ev;
+  for (int pass = 0;; ++pass) {
+    ev = dmesh_detail::evaluate(mesh, ratio);
+    stats.evaluations.push_back(ev.counts);
+    if (ev.adequate()) break;
+    if (pass == params.max_passes) {
+      throw MeshingFailed("dmesh: still inadequate after " + std::to_string(pass) + " passes: " +
+                          std::to_string(ev.counts.internal_marked_edges) + " internal edges with both ends marked, " +
+                          std::to_string(ev.counts.nonmanifold_edges) + " non-manifold edges, " +
+                          std::to_string(ev.counts.nonmanifold_vertices) + " non-manifold vertices");
+    }
+    stats.passes = pass + 1;
+    if (pass == 0 && (!ev.internal_marked_edges.empty() || !ev.nonmanifold_edges.empty())) {
+      std::vector<uint64_t> edges = ev.internal_marked_edges;
+      edges.insert(edges.end(), ev.nonmanifold_edges.begin(), ev.nonmanifold_edges.end());
+      std::sort(edges.begin(), edges.end());
+      std::vector<uint8_t> force(edges.size(), 0);
+      for (std::size_t k = 0; k < edges.size(); ++k) {
+        force[k] = std::binary_search(ev.internal_marked_edges.begin(), ev.internal_marked_edges.end(), edges[k]) ? 1 : 0;
+      }
+      stats.edges_bisected = static_cast<int64_t>(edges.size());
+      stats.internal_edges_bisected = static_cast<int64_t>(ev.internal_marked_edges.size());
+      dmesh_detail::bisect_edges(mesh, edges, force, phi);
+      for (std::size_t k = 0; k < edges.size(); ++k) {
+        if (!std::isfinite(mesh.phi[mesh.phi.size() - edges.size() + k])) {
+          throw InvalidInput("dmesh: signed distance is not finite at a bisection midpoint");
+        }
+      }
+    } else {
+      const std::vector<int32_t> chosen = choose_enveloped(mesh, ev, phi, params.later_pass_rule);
+      for (const int32_t v : chosen) mesh.forced[static_cast<std::size_t>(v)] = 1;
+      stats.vertices_enveloped_later += static_cast<int64_t>(chosen.size());
+    }
+  }
+
+  DMesh out = compact(mesh, ev, data_names);
+  stats.tets = static_cast<int64_t>(out.mesh.tets.size());
+  stats.vertices = static_cast<int64_t>(out.mesh.vertices.size());
+  for (std::size_t v = 0; v < out.enveloped.size(); ++v) {
+    stats.enveloped += out.enveloped[v];
+    stats.marked += out.marked[v];
+  }
+  stats.boundary_faces = ev.counts.boundary_faces;
+  out.mesh.region_names = grid.region_names;
+  out.stats = std::move(stats);
+  return out;
+}
+
+}  // namespace tetpress

@@ -1,0 +1,99 @@
+// Internals of the d-mesh stage: the working mesh the passes modify, one evaluation of E,
+// the d-mesh and its inadequacies, the bisection of edges, and a deterministic parallel collector.
+#pragma once
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tetpress/dmesh.hpp"
+#include "tetpress/tet_mesh.hpp"
+
+namespace tetpress::dmesh_detail {
+
+// The grid as the passes modify it: tets are only ever split, vertices only appended.
+struct WorkMesh {
+  std::vector<Vec3> positions;
+  std::vector<double> phi;             // per vertex
+  std::vector<uint8_t> forced;         // per vertex: forced into E by a pass
+  std::vector<uint8_t> grid_boundary;  // per vertex: may lie on the grid's boundary (superset)
+  std::vector<Tet> tets;
+  std::vector<int32_t> region;                   // per tet
+  std::vector<std::vector<int32_t>> cell_data;   // per array, per tet
+  std::size_t level_slot = 0;                    // which cell_data array is "level"
+  std::size_t input_vertices = 0;
+};
+
+using Face = std::array<int32_t, 3>;  // sorted vertex indices
+
+inline uint64_t edge_key(int32_t a, int32_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
+}
+inline int32_t edge_lo(uint64_t key) { return static_cast<int32_t>(key >> 32); }
+inline int32_t edge_hi(uint64_t key) { return static_cast<int32_t>(key & 0xffffffffu); }
+
+inline Face sorted_face(int32_t a, int32_t b, int32_t c) {
+  if (a > b) std::swap(a, b);
+  if (b > c) std::swap(b, c);
+  if (a > b) std::swap(a, b);
+  return {a, b, c};
+}
+
+// The faces of a tet: face i is opposite vertex i.
+constexpr std::array<std::array<int, 3>, 4> kTetFaces = {{{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}}};
+constexpr std::array<std::array<int, 2>, 6> kTetEdges = {{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
+
+// Calls emit(i, out) for i in [0, n) in parallel, out a std::vector<T>; returns everything
+// emitted, sorted (so the same for any thread count: T must be totally ordered by value).
+template <class T, class Emit>
+std::vector<T> collect_sorted(std::size_t n, const Emit& emit) {
+  tbb::enumerable_thread_specific<std::vector<T>> local;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::vector<T>& out = local.local();
+    for (std::size_t i = r.begin(); i != r.end(); ++i) emit(i, out);
+  });
+  std::size_t total = 0;
+  for (const auto& v : local) total += v.size();
+  std::vector<T> all;
+  all.reserve(total);
+  for (const auto& v : local) all.insert(all.end(), v.begin(), v.end());
+  tbb::parallel_sort(all.begin(), all.end());
+  return all;
+}
+
+// E, the d-mesh and its inadequacies for the current working mesh.
+struct Evaluation {
+  std::vector<uint8_t> enveloped;  // per vertex
+  std::vector<uint8_t> marked;     // per vertex
+  std::vector<uint8_t> kept;       // per tet
+  std::vector<Face> boundary_faces;                // sorted
+  std::vector<uint64_t> internal_marked_edges;     // (a), sorted
+  std::vector<uint64_t> nonmanifold_edges;         // (b), sorted
+  std::vector<int32_t> nonmanifold_vertices;       // (c), sorted
+  DMeshPassCounts counts;
+  bool adequate() const {
+    return internal_marked_edges.empty() && nonmanifold_edges.empty() && nonmanifold_vertices.empty();
+  }
+};
+
+// ratio = (1 - f) / f of the 25% rule.
+Evaluation evaluate(const WorkMesh& mesh, double ratio);
+
+// The grid_boundary flags of the input grid: 1 on every vertex of a face owned by one tet.
+// Throws InvalidInput when a face is shared by more than two tets.
+std::vector<uint8_t> grid_boundary_vertices(const std::vector<Tet>& tets, std::size_t vertex_count);
+
+// Splits every edge of `edges` (sorted, unique, edges of the mesh) at its midpoint in every
+// tet around it; the midpoint of edges[k] gets index old vertex count + k, is forced into E
+// when force[k], and gets phi from the callable.
+void bisect_edges(WorkMesh& mesh, const std::vector<uint64_t>& edges, const std::vector<uint8_t>& force,
+                  const SignedDistanceFn& phi);
+
+}  // namespace tetpress::dmesh_detail
