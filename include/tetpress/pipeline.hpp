@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "tetpress/boundary_model.hpp"
+#include "tetpress/compress.hpp"
+#include "tetpress/dmesh.hpp"
 #include "tetpress/tet_mesh.hpp"
 
 namespace tetpress {
@@ -22,6 +24,8 @@ struct MeshOptions {
   int min_level = 0;          // every tet is refined at least this far (bisections)
   double coarse_cell = 0.0;   // level-0 cube side, model units; <= 0: longest bbox side / 4
   PipelineStage stop_after = PipelineStage::finish;
+  DMeshParams dmesh;
+  CompressParams compress;
 };
 
 struct StageTiming {
@@ -36,6 +40,16 @@ struct PipelineStats {
   int64_t grid_tets = 0;
   int64_t grid_vertices = 0;
   int64_t grid_split_diamonds = 0;
+  DMeshStats dmesh;
+  // Compression (without the per-vertex arrays).
+  int compress_steps = 0;
+  int marked = 0;
+  int arrived = 0;
+  int stuck = 0;
+  int still_moving = 0;
+  double max_distance_left = 0.0;
+  double mean_distance_left = 0.0;
+  double min_height_ratio = 1.0;
   std::vector<StageTiming> timings;
 };
 
@@ -44,12 +58,18 @@ using ProgressFn = std::function<void(const std::string& stage, double fraction)
 
 struct PipelineResult {
   TetMesh mesh;  // the mesh of the last stage run (labels: see run_pipeline)
+  // Per vertex of `mesh`, after the d-mesh stage (empty for the grid stage):
+  std::vector<uint8_t> marked;   // 1: pushed onto the boundary by the compression
+  std::vector<uint8_t> arrived;  // 1: marked and placed exactly on the boundary (compress on)
   PipelineStats stats;
 };
 
 // Runs the stages up to options.stop_after. The grid stage labels its tets 1 "inside"
-// (all four vertices inside the model), 2 "crossing", 3 "outside". Throws InvalidInput for
-// unusable options, MeshingFailed when a stage cannot produce a valid mesh.
+// (all four vertices inside the model), 2 "crossing", 3 "outside"; later stages label each
+// tet with the region that contains its centroid (named as in the model). The d-mesh and
+// compression work on the model's outer boundary (the triangles with the exterior on one
+// side). Throws InvalidInput for unusable options, MeshingFailed when a stage cannot produce
+// a valid mesh.
 PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& options,
                             const ProgressFn& progress = {});
 

@@ -1,2 +1,2 @@
 # Mass-spring compression of the d-mesh onto the boundary.
-tetpress_stage(compress SOURCES placeholder.cpp DEPS tetpress_core TBB::tbb)
+tetpress_stage(compress SOURCES compress.cpp springs.cpp topology.cpp DEPS tetpress_core TBB::tbb fmt::fmt)

@@ -3,6 +3,7 @@
 #include "tetpress/pipeline.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -62,6 +63,46 @@ void label_grid_tets(TetMesh& mesh, const BoundaryDistance& distance) {
   mesh.region_names = {{1, "inside"}, {2, "crossing"}, {3, "outside"}};
 }
 
+// The triangles of `model` with the exterior on one side, as one region 1 (outward normals).
+BoundaryModel outer_boundary(const BoundaryModel& model) {
+  BoundaryModel hull;
+  hull.vertices = model.vertices;
+  hull.source = model.source;
+  hull.region_names = {{0, "exterior"}, {1, "model"}};
+  hull.patches = {{"outer boundary", {1, 0}}};
+  for (std::size_t t = 0; t < model.triangles.size(); ++t) {
+    const RegionPair& pair = model.triangle_regions[t];
+    if (pair.from != 0 && pair.to != 0) continue;
+    Triangle triangle = model.triangles[t];
+    if (pair.from == 0) std::swap(triangle[1], triangle[2]);  // make it point out of M
+    hull.triangles.push_back(triangle);
+    hull.triangle_regions.push_back({1, 0});
+    hull.triangle_patch.push_back(0);
+  }
+  return hull;
+}
+
+// Labels each tet with the model region containing its centroid (at least 1: a tet whose
+// centroid falls outside goes to the region of its nearest vertex inside, else region 1).
+void label_by_centroid(TetMesh& mesh, const BoundaryModel& model, const BoundaryDistance& distance) {
+  mesh.tet_region.assign(mesh.tets.size(), 1);
+  mesh.region_names.clear();
+  for (const auto& [id, name] : model.region_names)
+    if (id != 0) mesh.region_names[id] = name;
+  if (mesh.region_names.size() <= 1) {  // one region: every kept tet is in it
+    if (!mesh.region_names.empty()) mesh.tet_region.assign(mesh.tets.size(), mesh.region_names.begin()->first);
+    return;
+  }
+  tbb::parallel_for(std::size_t{0}, mesh.tets.size(), [&](std::size_t t) {
+    const Tet& tet = mesh.tets[t];
+    Vec3 centroid;
+    for (const int32_t v : tet) centroid += mesh.vertices[static_cast<std::size_t>(v)];
+    int32_t region = distance.region_of(centroid / 4.0);
+    for (std::size_t k = 0; region == 0 && k < 4; ++k) region = distance.region_of(mesh.vertices[static_cast<std::size_t>(tet[k])]);
+    mesh.tet_region[t] = region == 0 ? 1 : region;
+  });
+}
+
 }  // namespace
 
 PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& options, const ProgressFn& progress) {
@@ -106,7 +147,73 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
     report(progress, "grid", 1.0);
     return result;
   }
-  throw InvalidInput("meshing beyond the grid stage is not built yet: use --stop-after grid");
+
+  // The model M = the union of all regions: its boundary is every triangle with the exterior
+  // on one side. Signed distances to it drive the d-mesh and the compression.
+  const BoundaryModel hull = outer_boundary(model);
+  std::optional<BoundaryDistance> hull_distance;
+  {
+    const StageClock clock(stats, "hull distance");
+    hull_distance.emplace(hull);
+  }
+  const auto signed_distance = [&](const Vec3& p) {
+    const NearestResult nearest = hull_distance->nearest(p);
+    return nearest.region != 0 ? -nearest.distance : nearest.distance;
+  };
+
+  report(progress, "dmesh", 0.0);
+  DMesh dmesh;
+  {
+    const StageClock clock(stats, "dmesh");
+    dmesh = build_dmesh(result.mesh, signed_distance, options.dmesh);
+  }
+  if (dmesh.mesh.tets.empty())
+    throw MeshingFailed(fmt::format("no grid vertex is enveloped by the model at level {}: refine (-l or -e)",
+                                    stats.max_level));
+  stats.dmesh = dmesh.stats;
+  spdlog::info("dmesh: {} tets, {} enveloped and {} marked vertices, {} passes", dmesh.stats.tets,
+               dmesh.stats.enveloped, dmesh.stats.marked, dmesh.stats.passes);
+  result.mesh = std::move(dmesh.mesh);
+  result.marked = dmesh.marked;
+  if (options.stop_after == PipelineStage::dmesh) {
+    label_by_centroid(result.mesh, model, *distance);
+    report(progress, "dmesh", 1.0);
+    return result;
+  }
+
+  report(progress, "compress", 0.0);
+  {
+    const StageClock clock(stats, "compress");
+    const BoundaryQueryFn boundary = [&](const Vec3& p) {
+      const NearestResult nearest = hull_distance->nearest(p);
+      return BoundaryTarget{nearest.closest, nearest.region != 0 ? -nearest.distance : nearest.distance};
+    };
+    const auto compress_progress = [&](int, int arrived, int total) {
+      report(progress, "compress", total > 0 ? static_cast<double>(arrived) / total : 1.0);
+    };
+    // d-mesh bisections may take a tet one level past the grid's finest.
+    int deepest = stats.max_level;
+    for (const auto& [name, values] : result.mesh.int_cell_data)
+      if (name == "level" && !values.empty()) deepest = std::max(deepest, *std::max_element(values.begin(), values.end()));
+    const CompressResult compressed = compress_to_boundary(result.mesh, dmesh.marked, deepest, boundary,
+                                                           options.compress, compress_progress);
+    result.mesh.vertices = compressed.positions;
+    result.arrived = compressed.arrived;
+    stats.compress_steps = compressed.steps;
+    stats.marked = compressed.marked_count;
+    stats.arrived = compressed.arrived_count;
+    stats.stuck = compressed.stuck_count;
+    stats.still_moving = compressed.moving_count;
+    stats.max_distance_left = compressed.max_distance_left;
+    stats.mean_distance_left = compressed.mean_distance_left;
+    stats.min_height_ratio = compressed.min_height_ratio;
+  }
+  spdlog::info("compress: {} steps, {} of {} marked vertices arrived, {} halted (max distance left {:.3g})",
+               stats.compress_steps, stats.arrived, stats.marked, stats.stuck + stats.still_moving,
+               stats.max_distance_left);
+  label_by_centroid(result.mesh, model, *distance);
+  report(progress, "compress", 1.0);
+  return result;
 }
 
 }  // namespace tetpress

@@ -1,0 +1,142 @@
+// The compression stage (DESIGN §6, paper §6-10): a mass-spring particle system over the
+// d-mesh that pushes the marked vertices onto the model boundary without inverting a tet.
+#pragma once
+
+// How it works
+// ------------
+// Springs. An edge spring on every edge (rest length = initial length, damping kd):
+//   force on i = -[ks(|dx| - x0) + kd (dv.dx/|dx|)] dx/|dx|,  dx = x_i - x_j, dv = v_i - v_j.
+// Altitude (repulsion) springs per tet: vertex p joined to its projection q on the plane of
+// the opposite face, h = |p - q|, h0 = initial height:
+//   force on p = ks(h0^2/h - h) (p - q)/h, the gradient of the log barrier ks(h^2/2 - h0^2 ln h);
+// with reaction_to_face its reaction goes to the face vertices by the barycentric weights
+// of q (momentum and angular momentum balanced); otherwise only p feels it (paper form).
+// With altitude_springs_per_tet = 3 the spring of the largest initial height is dropped.
+//
+// Masses (dimensionless): tet mass = (level + 1) / (max_level + 1) (level 0 kept positive);
+// particle mass = mean of incident tet masses; no "level" data: every mass is 1.
+//
+// Marked vertices move at constant speed `speed * l_i` (l_i = mean initial length of the
+// incident edges) along the mean (area weighted) outward normal n of their incident mesh
+// boundary faces (faces with one tet), oriented toward the surface: -n when outside the
+// model (signed distance > 0), +n when inside; recomputed every step. A marked vertex with
+// no boundary face (or a null normal) heads for its closest surface point instead. Only the
+// force component perpendicular to that direction acts on them (it integrates a sideways
+// velocity). When the trial position crosses the surface (sign change of the signed
+// distance) or comes within arrival_tolerance * l_i, the vertex is placed exactly on
+// `closest` and fixed; if that placement breaks a tet (below the height floor or inverted)
+// it is halted this step and tries again on later steps.
+//
+// Strain limits, after every trial step: a vertex is halted (old position, zero velocity)
+// when an incident tet would get a height below min_height_fraction * its initial height
+// (or a non-positive volume), or when it would move more than max_step_fraction * the
+// current height (smallest altitude) of an incident tet (not checked for a placement on the
+// surface). Halting is a Jacobi fixed point: each round halts every moving vertex of every
+// violating tet, then re-checks the tets around the newly halted vertices, until none
+// violates; the all-old state is valid, so it terminates, and the result does not depend
+// on the thread count. With clamp_steps, a step longer than the step rule allows is first
+// shortened to 0.95 * the limit, its velocity scaled alike (strain-rate limiting, as in
+// Provot 1995 / Bridson 2002), instead of halting the vertex: a guard against a free vertex
+// whose step from rest, dt^2 F/m, exceeds the limit staying halted for ever. Measured on the
+// test shapes it changes nothing or costs a little (sphere level 13: 90.5% arrived against
+// 91.1% with the paper's halting), so it is off by default.
+//
+// Stop: when every marked vertex has arrived or has been halted `halt_patience`
+// consecutive steps, or after max_steps.
+//
+// Boundary queries: the signed distance is 1-Lipschitz, so a marked vertex is queried only
+// when the path travelled since its last query could have reached the surface (within the
+// tolerance); results are identical to querying every step.
+//
+// Cost per step: O(edges + tets), parallel with oneTBB, per-spring results gathered per
+// vertex over CSR incidences in a fixed order: deterministic for any thread count.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "tetpress/geometry.hpp"
+#include "tetpress/tet_mesh.hpp"
+
+namespace tetpress {
+
+// The closest point of the model boundary to a query point, and the signed distance to it.
+struct BoundaryTarget {
+  Vec3 closest;
+  double signed_distance = 0.0;  // model units; negative inside the model
+};
+// Must be thread-safe (called concurrently).
+using BoundaryQueryFn = std::function<BoundaryTarget(const Vec3&)>;
+
+enum class CompressIntegrator {
+  explicit_euler,       // the paper's update of the 6n state: x += dt v(t), v += dt a(t)
+  semi_implicit_euler,  // symplectic: v += dt a(t), x += dt v(t + dt)
+};
+
+struct CompressParams {
+  double ks = 1.5;                   // spring elasticity (force per model length); paper [0.85, 2.3]
+  double kd = 0.8;                   // edge spring damping (force per velocity); paper [0.35, 1.3]
+  double dt = 0.1;                   // time step (time units; masses are in (0, 1])
+  double speed = 0.25;               // marked-vertex speed: fraction of its mean incident edge
+                                     // length per unit time (so speed * dt per step)
+  double min_height_fraction = 0.4;  // no tet height below this fraction of its initial one
+  double max_step_fraction = 0.1;    // no vertex moves more than this fraction of the current
+                                     // smallest height of an incident tet in one step
+  int max_steps = 3000;              // step cap
+  int halt_patience = 20;            // a marked vertex halted this many consecutive steps is stuck
+  double arrival_tolerance = 0.01;   // |signed distance| below this * l_i counts as arrived
+  int altitude_springs_per_tet = 4;  // 4 (one per vertex) or 3 (largest initial height dropped)
+  bool reaction_to_face = true;      // barycentric reaction on the face; false: one-sided
+  bool clamp_steps = false;          // shorten long steps instead of halting (see above);
+                                     // false: the paper's halting for the step rule too
+  CompressIntegrator integrator = CompressIntegrator::semi_implicit_euler;
+  bool record_history = false;  // fill CompressResult::history
+};
+
+struct CompressStepStats {
+  int arrived = 0;                 // marked vertices on the surface after the step
+  int halted = 0;                  // vertices halted during the step
+  int marked_halted_by_step = 0;   // marked vertices halted by the step rule
+  int marked_halted_by_floor = 0;  // marked vertices halted by the height floor
+  int failed_placements = 0;       // of those, surface placements refused
+  double min_height_ratio = 1.0;   // min over tets of height / initial height after the step
+};
+
+struct CompressResult {
+  std::vector<Vec3> positions;         // one per input vertex
+  std::vector<uint8_t> arrived;        // 1: marked vertex placed exactly on the surface
+  std::vector<uint8_t> halted_at_end;  // 1: marked, not arrived, halted at the last step
+  int steps = 0;                       // steps run
+  int marked_count = 0;
+  int arrived_count = 0;
+  int stuck_count = 0;                     // not arrived, halted >= halt_patience consecutive steps
+  int moving_count = 0;                    // not arrived, not stuck (the step cap ended the run)
+  double max_distance_left = 0.0;          // max |signed distance| over non-arrived marked vertices
+  double mean_distance_left = 0.0;         // mean of the same (0 when all arrived)
+  double min_height_ratio = 1.0;           // min over steps and tets of height / initial height
+  std::vector<CompressStepStats> history;  // one per step when params.record_history
+};
+
+// Compresses `mesh` (positively oriented tets; int_cell_data "level" optional) so that the
+// vertices with marked[i] != 0 land on the boundary. max_level: the level that maps to mass 1
+// (>= every tet level). progress(step, arrived, marked) is called once per step.
+// Throws InvalidInput on a bad mesh (index out of range, non-positive tet), a `marked` of the
+// wrong size, a tet with 4 marked vertices, a level above max_level, or bad parameters.
+CompressResult compress_to_boundary(
+    const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level, const BoundaryQueryFn& boundary,
+    const CompressParams& params = {},
+    const std::function<void(int step, int arrived, int total)>& progress = {});
+
+// Building blocks, exposed for tests.
+// Force on x_i from the edge spring (x_i, v_i)-(x_j, v_j) of rest length x0.
+Vec3 edge_spring_force(const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, double x0, double ks,
+                       double kd);
+// Altitude springs of one tet p[0..3] (positive), initial heights h0[k] (0 = no spring):
+// forces on the four vertices. With reaction_to_face false only the apexes feel them.
+std::array<Vec3, 4> tet_altitude_forces(const std::array<Vec3, 4>& p, const std::array<double, 4>& h0,
+                                        double ks, bool reaction_to_face);
+// Heights of the four vertices over their opposite faces (signed: negative when inverted).
+std::array<double, 4> tet_heights(const std::array<Vec3, 4>& p);
+
+}  // namespace tetpress

@@ -1,0 +1,508 @@
+// compress_to_boundary: the mass-spring step loop (forces, marked-vertex motion, surface
+// arrival, strain-limit halting as a Jacobi fixed point), parallel and deterministic.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include "compress/springs.hpp"
+#include "compress/topology.hpp"
+#include "tetpress/compress.hpp"
+#include "tetpress/errors.hpp"
+
+namespace tetpress {
+namespace {
+
+using namespace compress_detail;
+
+constexpr std::size_t kGrain = 1024;
+constexpr double kClamp = 0.95;  // clamp_steps: a long step is shortened to this * the limit
+
+template <class Fn>
+void parallel_each(std::size_t count, Fn&& fn) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kGrain), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) fn(i);
+  });
+}
+
+template <class Fn>
+double parallel_min(std::size_t count, Fn&& fn) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, count, kGrain), 1.0e300,
+      [&](const auto& r, double m) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) m = std::min(m, fn(i));
+        return m;
+      },
+      [](double a, double b) { return std::min(a, b); });
+}
+
+void check_params(const CompressParams& p) {
+  auto fail = [](const char* what) { throw InvalidInput(std::string("compress: bad parameter: ") + what); };
+  if (!(p.ks > 0.0)) fail("ks must be > 0");
+  if (!(p.kd >= 0.0)) fail("kd must be >= 0");
+  if (!(p.dt > 0.0)) fail("dt must be > 0");
+  if (!(p.speed > 0.0)) fail("speed must be > 0");
+  if (!(p.min_height_fraction > 0.0 && p.min_height_fraction < 1.0)) {
+    fail("min_height_fraction must be in (0, 1)");
+  }
+  if (!(p.max_step_fraction > 0.0)) fail("max_step_fraction must be > 0");
+  if (p.max_steps < 0) fail("max_steps must be >= 0");
+  if (p.halt_patience < 1) fail("halt_patience must be >= 1");
+  if (!(p.arrival_tolerance >= 0.0)) fail("arrival_tolerance must be >= 0");
+  if (p.altitude_springs_per_tet != 3 && p.altitude_springs_per_tet != 4) {
+    fail("altitude_springs_per_tet must be 3 or 4");
+  }
+}
+
+const std::vector<int32_t>* find_levels(const TetMesh& mesh) {
+  for (const auto& [name, data] : mesh.int_cell_data) {
+    if (name == "level") return &data;
+  }
+  return nullptr;
+}
+
+// Per marked vertex (compact index).
+struct MarkedState {
+  std::vector<int32_t> vertex;      // the mesh vertex
+  std::vector<int8_t> side;         // +1 outside the model, -1 inside (at the current position)
+  std::vector<double> abs_dist;     // |signed distance| at the last query
+  std::vector<Vec3> closest;        // closest point at the last query
+  std::vector<double> travel;       // path length since the last query
+  std::vector<int32_t> halt_count;  // consecutive halted steps
+  std::vector<Vec3> dir;            // unit direction of this step
+  std::vector<uint8_t> no_normal;   // no boundary face / null normal: head for `closest`
+  // This step's query at the trial position.
+  std::vector<uint8_t> queried;
+  std::vector<double> pending_dist;
+  std::vector<Vec3> pending_closest;
+};
+
+}  // namespace
+
+CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level,
+                                    const BoundaryQueryFn& boundary, const CompressParams& params,
+                                    const std::function<void(int, int, int)>& progress) {
+  check_params(params);
+  const std::size_t n = mesh.vertices.size();
+  const std::size_t nt = mesh.tets.size();
+  if (marked.size() != n) {
+    throw InvalidInput(fmt::format("compress: marked has {} entries for {} vertices", marked.size(), n));
+  }
+  if (max_level < 0) throw InvalidInput("compress: max_level must be >= 0");
+  if (!boundary) throw InvalidInput("compress: no boundary query");
+  const std::vector<int32_t>* levels = find_levels(mesh);
+  if (levels && levels->size() != nt) {
+    throw InvalidInput(fmt::format("compress: \"level\" has {} entries for {} tets", levels->size(), nt));
+  }
+  for (std::size_t t = 0; t < nt; ++t) {
+    const Tet& tet = mesh.tets[t];
+    int marked_corners = 0;
+    for (int32_t v : tet) {
+      if (v < 0 || static_cast<std::size_t>(v) >= n) {
+        throw InvalidInput(
+            fmt::format("compress: tet {}: vertex index {} out of range ({} vertices)", t, v, n));
+      }
+      marked_corners += marked[static_cast<std::size_t>(v)] ? 1 : 0;
+    }
+    if (marked_corners == 4) throw InvalidInput(fmt::format("compress: tet {} has 4 marked vertices", t));
+    const auto& x = mesh.vertices;
+    if (!(signed_volume6(x[static_cast<std::size_t>(tet[0])], x[static_cast<std::size_t>(tet[1])],
+                         x[static_cast<std::size_t>(tet[2])], x[static_cast<std::size_t>(tet[3])]) > 0.0)) {
+      throw InvalidInput(fmt::format("compress: tet {} is not positively oriented", t));
+    }
+    if (levels) {
+      const int32_t level = (*levels)[t];
+      if (level < 0 || level > max_level) {
+        throw InvalidInput(fmt::format("compress: tet {} has level {} outside [0, {}]", t, level, max_level));
+      }
+    }
+  }
+
+  const MeshTopology topo = build_topology(n, mesh.tets);
+  const auto& tets = mesh.tets;
+  const auto& vt_csr = topo.vertex_tets;
+  const auto& ve_csr = topo.vertex_edges;
+  const auto& vb_csr = topo.vertex_boundary_faces;
+  const std::size_t ne = topo.edges.size();
+
+  // Rest state: edge lengths, tet heights (all four; the springs' copy may drop one).
+  std::vector<Vec3> x = mesh.vertices;
+  std::vector<double> rest(ne);
+  parallel_each(ne, [&](std::size_t e) {
+    rest[e] =
+        norm(x[static_cast<std::size_t>(topo.edges[e][0])] - x[static_cast<std::size_t>(topo.edges[e][1])]);
+  });
+  std::vector<std::array<double, 4>> h0_all(nt), h0_spring(nt);
+  auto corner = [&](const std::vector<Vec3>& pos, std::size_t t, int k) -> const Vec3& {
+    return pos[static_cast<std::size_t>(tets[t][static_cast<std::size_t>(k)])];
+  };
+  parallel_each(nt, [&](std::size_t t) {
+    const auto g = tet_geometry(corner(x, t, 0), corner(x, t, 1), corner(x, t, 2), corner(x, t, 3));
+    int longest = 0;
+    for (int k = 0; k < 4; ++k) {
+      h0_all[t][static_cast<std::size_t>(k)] = g.vol6 / norm(g.n[static_cast<std::size_t>(k)]);
+      if (h0_all[t][static_cast<std::size_t>(k)] > h0_all[t][static_cast<std::size_t>(longest)]) longest = k;
+    }
+    h0_spring[t] = h0_all[t];
+    if (params.altitude_springs_per_tet == 3) h0_spring[t][static_cast<std::size_t>(longest)] = 0.0;
+  });
+
+  // Masses and local edge lengths.
+  std::vector<double> inv_mass(n, 0.0), ell(n, 0.0);
+  std::vector<uint8_t> fixed(n, 0);
+  parallel_each(n, [&](std::size_t i) {
+    const int64_t deg = vt_csr.end(i) - vt_csr.begin(i);
+    if (deg == 0) {
+      fixed[i] = 1;
+      return;
+    }
+    double mass = 0.0;
+    for (int64_t s = vt_csr.begin(i); s < vt_csr.end(i); ++s) {
+      const auto t = static_cast<std::size_t>(vt_csr.item[static_cast<std::size_t>(s)] / 4);
+      mass +=
+          levels ? (static_cast<double>((*levels)[t]) + 1.0) / (static_cast<double>(max_level) + 1.0) : 1.0;
+    }
+    inv_mass[i] = static_cast<double>(deg) / mass;
+    double len = 0.0;
+    for (int64_t s = ve_csr.begin(i); s < ve_csr.end(i); ++s) {
+      len += rest[static_cast<std::size_t>(ve_csr.item[static_cast<std::size_t>(s)] / 2)];
+    }
+    ell[i] = len / static_cast<double>(ve_csr.end(i) - ve_csr.begin(i));
+  });
+
+  // Marked vertices.
+  MarkedState ms;
+  std::vector<int32_t> slot(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!marked[i]) continue;
+    if (fixed[i]) throw InvalidInput(fmt::format("compress: marked vertex {} is in no tet", i));
+    slot[i] = static_cast<int32_t>(ms.vertex.size());
+    ms.vertex.push_back(static_cast<int32_t>(i));
+  }
+  const std::size_t nm = ms.vertex.size();
+  ms.side.assign(nm, 1);
+  ms.abs_dist.assign(nm, 0.0);
+  ms.closest.assign(nm, Vec3{});
+  ms.travel.assign(nm, 0.0);
+  ms.halt_count.assign(nm, 0);
+  ms.dir.assign(nm, Vec3{});
+  ms.no_normal.assign(nm, 0);
+  ms.queried.assign(nm, 0);
+  ms.pending_dist.assign(nm, 0.0);
+  ms.pending_closest.assign(nm, Vec3{});
+  parallel_each(nm, [&](std::size_t m) {
+    const auto i = static_cast<std::size_t>(ms.vertex[m]);
+    const BoundaryTarget b = boundary(x[i]);
+    ms.side[m] = b.signed_distance > 0.0 ? 1 : -1;
+    ms.abs_dist[m] = std::abs(b.signed_distance);
+    ms.closest[m] = b.closest;
+  });
+
+  const double ks = params.ks, kd = params.kd, dt = params.dt;
+  const double hfrac = params.min_height_fraction, sfrac = params.max_step_fraction;
+  const bool semi = params.integrator == CompressIntegrator::semi_implicit_euler;
+
+  std::vector<Vec3> v(n, Vec3{}), xt(n), vtr(n);
+  std::vector<Vec3> edge_f(ne);
+  std::vector<std::array<Vec3, 4>> tet_f(nt);
+  std::vector<double> tet_minh(nt), step_limit2(n, 0.0);
+  std::vector<uint8_t> moving(n, 0), halted(n, 0), arriving(n, 0), bad(nt, 0), newly(n, 0);
+  std::vector<int64_t> tet_stamp(nt, -1);
+  int64_t stamp = 0;  // one per fixed-point round, never reused
+  std::vector<uint8_t> arrived(n, 0);
+
+  auto tet_is_bad = [&](std::size_t t) {
+    const auto g = tet_geometry(corner(xt, t, 0), corner(xt, t, 1), corner(xt, t, 2), corner(xt, t, 3));
+    if (!(g.vol6 > 0.0)) return true;
+    for (int k = 0; k < 4; ++k) {
+      const double floor_h = hfrac * h0_all[t][static_cast<std::size_t>(k)];
+      if (g.vol6 * g.vol6 < floor_h * floor_h * squared_norm(g.n[static_cast<std::size_t>(k)])) return true;
+    }
+    return false;
+  };
+  auto height_ratio = [&](const std::vector<Vec3>& pos, std::size_t t) {
+    const auto g = tet_geometry(corner(pos, t, 0), corner(pos, t, 1), corner(pos, t, 2), corner(pos, t, 3));
+    double r = 1.0e300;
+    for (int k = 0; k < 4; ++k) {
+      r = std::min(
+          r, g.vol6 / (norm(g.n[static_cast<std::size_t>(k)]) * h0_all[t][static_cast<std::size_t>(k)]));
+    }
+    return r;
+  };
+
+  CompressResult result;
+  result.marked_count = static_cast<int>(nm);
+  int arrived_count = 0;
+  double min_ratio = 1.0;
+  int step = 0;
+  auto all_done = [&] {
+    for (std::size_t m = 0; m < nm; ++m) {
+      if (!arrived[static_cast<std::size_t>(ms.vertex[m])] && ms.halt_count[m] < params.halt_patience)
+        return false;
+    }
+    return true;
+  };
+
+  while (step < params.max_steps && !all_done()) {
+    // 1. Edge spring forces (force on the first endpoint).
+    parallel_each(ne, [&](std::size_t e) {
+      const auto a = static_cast<std::size_t>(topo.edges[e][0]);
+      const auto b = static_cast<std::size_t>(topo.edges[e][1]);
+      edge_f[e] = edge_force(x[a], x[b], v[a], v[b], rest[e], ks, kd);
+    });
+    // 2. Altitude spring forces and current smallest heights.
+    // The ratio height / initial height of this state is reduced on the way (min is exact in
+    // any order, so this stays deterministic).
+    const double ratio = parallel_min(nt, [&](std::size_t t) {
+      const auto g = tet_geometry(corner(x, t, 0), corner(x, t, 1), corner(x, t, 2), corner(x, t, 3));
+      tet_f[t] = altitude_forces(g, h0_spring[t], ks, params.reaction_to_face);
+      double nmax = 0.0, r = 1.0e300;
+      for (int k = 0; k < 4; ++k) {
+        const double n2 = squared_norm(g.n[static_cast<std::size_t>(k)]);
+        nmax = std::max(nmax, n2);
+        r = std::min(r, g.vol6 / (std::sqrt(n2) * h0_all[t][static_cast<std::size_t>(k)]));
+      }
+      tet_minh[t] = g.vol6 / std::sqrt(nmax);
+      return r;
+    });
+    min_ratio = std::min(min_ratio, ratio);
+    // 3. Directions of the marked vertices.
+    parallel_each(nm, [&](std::size_t m) {
+      const auto i = static_cast<std::size_t>(ms.vertex[m]);
+      if (arrived[i]) return;
+      Vec3 sum{};
+      for (int64_t s = vb_csr.begin(i); s < vb_csr.end(i); ++s) {
+        const auto& f =
+            topo.boundary_faces[static_cast<std::size_t>(vb_csr.item[static_cast<std::size_t>(s)])];
+        sum += triangle_area_vector(x[static_cast<std::size_t>(f[0])], x[static_cast<std::size_t>(f[1])],
+                                    x[static_cast<std::size_t>(f[2])]);
+      }
+      const double len = norm(sum);
+      if (len > 0.0) {
+        ms.no_normal[m] = 0;
+        ms.dir[m] = (ms.side[m] > 0 ? -1.0 / len : 1.0 / len) * sum;
+      } else {
+        ms.no_normal[m] = 1;
+        ms.dir[m] = normalized(ms.closest[m] - x[i]);
+      }
+    });
+    // 4. Trial positions and velocities.
+    parallel_each(n, [&](std::size_t i) {
+      halted[i] = 0;
+      arriving[i] = 0;
+      newly[i] = 0;
+      if (fixed[i]) {
+        xt[i] = x[i];
+        vtr[i] = Vec3{};
+        moving[i] = 0;
+        return;
+      }
+      Vec3 force{};
+      for (int64_t s = ve_csr.begin(i); s < ve_csr.end(i); ++s) {
+        const int32_t item = ve_csr.item[static_cast<std::size_t>(s)];
+        const Vec3& f = edge_f[static_cast<std::size_t>(item >> 1)];
+        if (item & 1) {
+          force -= f;
+        } else {
+          force += f;
+        }
+      }
+      double minh = 1.0e300;
+      for (int64_t s = vt_csr.begin(i); s < vt_csr.end(i); ++s) {
+        const int32_t item = vt_csr.item[static_cast<std::size_t>(s)];
+        const auto t = static_cast<std::size_t>(item >> 2);
+        force += tet_f[t][static_cast<std::size_t>(item & 3)];
+        minh = std::min(minh, tet_minh[t]);
+      }
+      const double limit = sfrac * minh;
+      step_limit2[i] = limit * limit;
+      const int32_t m = slot[i];
+      if (m >= 0) {
+        const Vec3& d = ms.dir[static_cast<std::size_t>(m)];
+        const Vec3 w = v[i] - dot(v[i], d) * d;
+        const Vec3 w1 = w + (dt * inv_mass[i]) * (force - dot(force, d) * d);
+        const double s = params.speed * ell[i] * dt;
+        xt[i] = x[i] + s * d + dt * (semi ? w1 : w);
+        vtr[i] = (s / dt) * d + w1;
+      } else {
+        const Vec3 a = inv_mass[i] * force;
+        if (semi) {
+          vtr[i] = v[i] + dt * a;
+          xt[i] = x[i] + dt * vtr[i];
+        } else {
+          xt[i] = x[i] + dt * v[i];
+          vtr[i] = v[i] + dt * a;
+        }
+      }
+      if (params.clamp_steps) {
+        const double len = norm(xt[i] - x[i]);
+        if (len > kClamp * limit) {
+          const double c = kClamp * limit / len;
+          xt[i] = x[i] + c * (xt[i] - x[i]);
+          vtr[i] *= c;
+        }
+      }
+      moving[i] = xt[i] == x[i] ? 0 : 1;
+    });
+    // 5. Surface queries where the 1-Lipschitz bound allows an arrival; placement.
+    parallel_each(nm, [&](std::size_t m) {
+      const auto i = static_cast<std::size_t>(ms.vertex[m]);
+      ms.queried[m] = 0;
+      if (arrived[i]) return;
+      const double tol = params.arrival_tolerance * ell[i];
+      const double travel = ms.travel[m] + norm(xt[i] - x[i]);
+      if (!ms.no_normal[m] && ms.abs_dist[m] - travel > tol) return;
+      const BoundaryTarget b = boundary(xt[i]);
+      ms.queried[m] = 1;
+      ms.pending_dist[m] = b.signed_distance;
+      ms.pending_closest[m] = b.closest;
+      if (b.signed_distance * ms.side[m] <= 0.0 || std::abs(b.signed_distance) <= tol) {
+        arriving[i] = 1;
+        xt[i] = b.closest;
+        moving[i] = xt[i] == x[i] ? 0 : 1;
+      }
+    });
+    // 6. Step rule (not for a placement on the surface).
+    parallel_each(n, [&](std::size_t i) {
+      if (moving[i] && !arriving[i] && squared_norm(xt[i] - x[i]) > step_limit2[i]) {
+        halted[i] = 1;
+        xt[i] = x[i];
+      }
+    });
+    // 7. Height floor: Jacobi fixed point over the tets.
+    std::vector<int32_t> round_halted;
+    parallel_each(nt, [&](std::size_t t) { bad[t] = tet_is_bad(t) ? 1 : 0; });
+    parallel_each(n, [&](std::size_t i) {
+      if (!moving[i] || halted[i]) return;
+      for (int64_t s = vt_csr.begin(i); s < vt_csr.end(i); ++s) {
+        if (bad[static_cast<std::size_t>(vt_csr.item[static_cast<std::size_t>(s)] >> 2)]) {
+          newly[i] = 1;
+          return;
+        }
+      }
+    });
+    for (std::size_t i = 0; i < n; ++i) {
+      if (newly[i]) round_halted.push_back(static_cast<int32_t>(i));
+    }
+    std::vector<int32_t> candidates, next;
+    while (!round_halted.empty()) {
+      for (int32_t i : round_halted) {
+        const auto u = static_cast<std::size_t>(i);
+        halted[u] = 2;  // by the height floor
+        xt[u] = x[u];
+      }
+      candidates.clear();
+      for (int32_t i : round_halted) {
+        const auto u = static_cast<std::size_t>(i);
+        for (int64_t s = vt_csr.begin(u); s < vt_csr.end(u); ++s) {
+          const auto t = static_cast<std::size_t>(vt_csr.item[static_cast<std::size_t>(s)] >> 2);
+          if (tet_stamp[t] != stamp) {
+            tet_stamp[t] = stamp;
+            candidates.push_back(static_cast<int32_t>(t));
+          }
+        }
+      }
+      ++stamp;
+      next.clear();
+      for (int32_t t : candidates) {
+        const auto u = static_cast<std::size_t>(t);
+        if (!tet_is_bad(u)) continue;
+        for (int32_t c : tets[u]) {
+          const auto cu = static_cast<std::size_t>(c);
+          if (moving[cu] && !halted[cu]) next.push_back(c);
+        }
+      }
+      std::sort(next.begin(), next.end());
+      next.erase(std::unique(next.begin(), next.end()), next.end());
+      round_halted.swap(next);
+    }
+    // 8. Commit.
+    parallel_each(n, [&](std::size_t i) {
+      if (fixed[i]) return;
+      if (halted[i]) {
+        v[i] = Vec3{};
+      } else {
+        v[i] = vtr[i];
+      }
+      const int32_t m = slot[i];
+      if (m < 0) {
+        if (!halted[i]) x[i] = xt[i];
+        return;
+      }
+      const auto mu = static_cast<std::size_t>(m);
+      if (halted[i]) {
+        ++ms.halt_count[mu];
+        return;
+      }
+      ms.halt_count[mu] = 0;
+      if (ms.queried[mu]) {
+        ms.abs_dist[mu] = std::abs(ms.pending_dist[mu]);
+        ms.closest[mu] = ms.pending_closest[mu];
+        ms.travel[mu] = 0.0;
+      } else {
+        ms.travel[mu] += norm(xt[i] - x[i]);
+      }
+      x[i] = xt[i];
+      if (arriving[i]) {
+        fixed[i] = 1;
+        arrived[i] = 1;
+        v[i] = Vec3{};
+      }
+    });
+    CompressStepStats stats;
+    for (std::size_t i = 0; i < n; ++i) stats.halted += halted[i] ? 1 : 0;
+    for (std::size_t m = 0; m < nm; ++m) {
+      const auto i = static_cast<std::size_t>(ms.vertex[m]);
+      stats.marked_halted_by_step += halted[i] == 1 ? 1 : 0;
+      stats.marked_halted_by_floor += halted[i] == 2 ? 1 : 0;
+      stats.failed_placements += halted[i] && arriving[i] ? 1 : 0;
+    }
+    arrived_count = 0;
+    for (std::size_t m = 0; m < nm; ++m) arrived_count += arrived[static_cast<std::size_t>(ms.vertex[m])];
+    ++step;
+    if (params.record_history) {
+      const double after = parallel_min(nt, [&](std::size_t t) { return height_ratio(x, t); });
+      stats.arrived = arrived_count;
+      stats.min_height_ratio = after;
+      result.history.push_back(stats);
+    }
+    if (progress) progress(step, arrived_count, static_cast<int>(nm));
+  }
+
+  // Summary.
+  if (nt)
+    min_ratio = std::min(min_ratio, parallel_min(nt, [&](std::size_t t) { return height_ratio(x, t); }));
+  result.steps = step;
+  result.arrived_count = arrived_count;
+  result.min_height_ratio = min_ratio;
+  result.halted_at_end.assign(n, 0);
+  std::vector<double> left(nm, 0.0);
+  parallel_each(nm, [&](std::size_t m) {
+    const auto i = static_cast<std::size_t>(ms.vertex[m]);
+    if (!arrived[i]) left[m] = std::abs(boundary(x[i]).signed_distance);
+  });
+  double sum_left = 0.0;
+  for (std::size_t m = 0; m < nm; ++m) {
+    const auto i = static_cast<std::size_t>(ms.vertex[m]);
+    if (arrived[i]) continue;
+    result.max_distance_left = std::max(result.max_distance_left, left[m]);
+    sum_left += left[m];
+    if (step > 0 && halted[i]) result.halted_at_end[i] = 1;
+    if (ms.halt_count[m] >= params.halt_patience) {
+      ++result.stuck_count;
+    } else {
+      ++result.moving_count;
+    }
+  }
+  const int not_arrived = result.stuck_count + result.moving_count;
+  result.mean_distance_left = not_arrived ? sum_left / not_arrived : 0.0;
+  result.positions = std::move(x);
+  result.arrived = std::move(arrived);
+  return result;
+}
+
+}  // namespace tetpress

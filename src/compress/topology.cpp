@@ -1,0 +1,146 @@
+// Builds the CSR adjacency of a tet mesh for the compression stage (vertex->tets, edges,
+// boundary faces), in parallel where it pays and with a deterministic numbering.
+#include "compress/topology.hpp"
+
+#include <algorithm>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace tetpress::compress_detail {
+namespace {
+
+constexpr std::size_t kGrain = 2048;
+
+Csr vertex_tet_csr(std::size_t n, const std::vector<Tet>& tets) {
+  Csr csr;
+  csr.start.assign(n + 1, 0);
+  for (const Tet& t : tets) {
+    for (int32_t v : t) ++csr.start[static_cast<std::size_t>(v) + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) csr.start[i + 1] += csr.start[i];
+  csr.item.resize(static_cast<std::size_t>(csr.start[n]));
+  std::vector<int64_t> fill(csr.start.begin(), csr.start.end() - 1);
+  for (std::size_t t = 0; t < tets.size(); ++t) {
+    for (int k = 0; k < 4; ++k) {
+      const auto v = static_cast<std::size_t>(tets[t][static_cast<std::size_t>(k)]);
+      csr.item[static_cast<std::size_t>(fill[v]++)] =
+          static_cast<int32_t>(t * 4 + static_cast<std::size_t>(k));
+    }
+  }
+  return csr;
+}
+
+// Neighbours j > i of vertex i, sorted, unique.
+void upper_neighbours(std::size_t i, const Csr& vt, const std::vector<Tet>& tets, std::vector<int32_t>& out) {
+  out.clear();
+  for (int64_t s = vt.begin(i); s < vt.end(i); ++s) {
+    const Tet& t = tets[static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)] / 4)];
+    for (int32_t v : t) {
+      if (static_cast<std::size_t>(v) > i) out.push_back(v);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+bool tet_has(const Tet& t, int32_t v) {
+  return t[0] == v || t[1] == v || t[2] == v || t[3] == v;
+}
+
+}  // namespace
+
+MeshTopology build_topology(std::size_t n, const std::vector<Tet>& tets) {
+  MeshTopology topo;
+  topo.vertex_tets = vertex_tet_csr(n, tets);
+  const Csr& vt = topo.vertex_tets;
+
+  // Edges: per vertex its upper neighbours (count, then fill), numbered by (a, b).
+  std::vector<int64_t> edge_start(n + 1, 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& r) {
+    std::vector<int32_t> nb;
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      upper_neighbours(i, vt, tets, nb);
+      edge_start[i + 1] = static_cast<int64_t>(nb.size());
+    }
+  });
+  for (std::size_t i = 0; i < n; ++i) edge_start[i + 1] += edge_start[i];
+  topo.edges.resize(static_cast<std::size_t>(edge_start[n]));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& r) {
+    std::vector<int32_t> nb;
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      upper_neighbours(i, vt, tets, nb);
+      auto e = static_cast<std::size_t>(edge_start[i]);
+      for (int32_t j : nb) topo.edges[e++] = {static_cast<int32_t>(i), j};
+    }
+  });
+
+  // vertex -> edges, by increasing edge index.
+  Csr& ve = topo.vertex_edges;
+  ve.start.assign(n + 1, 0);
+  for (const auto& e : topo.edges) {
+    ++ve.start[static_cast<std::size_t>(e[0]) + 1];
+    ++ve.start[static_cast<std::size_t>(e[1]) + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) ve.start[i + 1] += ve.start[i];
+  ve.item.resize(static_cast<std::size_t>(ve.start[n]));
+  {
+    std::vector<int64_t> fill(ve.start.begin(), ve.start.end() - 1);
+    for (std::size_t e = 0; e < topo.edges.size(); ++e) {
+      for (int end = 0; end < 2; ++end) {
+        const auto v = static_cast<std::size_t>(topo.edges[e][static_cast<std::size_t>(end)]);
+        ve.item[static_cast<std::size_t>(fill[v]++)] =
+            static_cast<int32_t>(e * 2 + static_cast<std::size_t>(end));
+      }
+    }
+  }
+
+  // Boundary faces: a face is shared iff another tet of the star of its first vertex holds
+  // its other two vertices (conforming mesh: at most one such tet).
+  std::vector<uint8_t> is_boundary(tets.size() * 4, 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size(), kGrain), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t < r.end(); ++t) {
+      for (int k = 0; k < 4; ++k) {
+        const auto f = outward_face(tets[t], k);
+        // Scan the smallest of the three stars.
+        std::size_t a = static_cast<std::size_t>(f[0]);
+        for (int m = 1; m < 3; ++m) {
+          const auto c = static_cast<std::size_t>(f[static_cast<std::size_t>(m)]);
+          if (vt.end(c) - vt.begin(c) < vt.end(a) - vt.begin(a)) a = c;
+        }
+        bool shared = false;
+        for (int64_t s = vt.begin(a); s < vt.end(a) && !shared; ++s) {
+          const auto t2 = static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)] / 4);
+          if (t2 == t) continue;
+          const Tet& other = tets[t2];
+          shared = tet_has(other, f[0]) && tet_has(other, f[1]) && tet_has(other, f[2]);
+        }
+        is_boundary[t * 4 + static_cast<std::size_t>(k)] = shared ? 0 : 1;
+      }
+    }
+  });
+  for (std::size_t t = 0; t < tets.size(); ++t) {
+    for (int k = 0; k < 4; ++k) {
+      if (is_boundary[t * 4 + static_cast<std::size_t>(k)])
+        topo.boundary_faces.push_back(outward_face(tets[t], k));
+    }
+  }
+  Csr& vb = topo.vertex_boundary_faces;
+  vb.start.assign(n + 1, 0);
+  for (const auto& f : topo.boundary_faces) {
+    for (int32_t v : f) ++vb.start[static_cast<std::size_t>(v) + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) vb.start[i + 1] += vb.start[i];
+  vb.item.resize(static_cast<std::size_t>(vb.start[n]));
+  {
+    std::vector<int64_t> fill(vb.start.begin(), vb.start.end() - 1);
+    for (std::size_t f = 0; f < topo.boundary_faces.size(); ++f) {
+      for (int32_t v : topo.boundary_faces[f]) {
+        vb.item[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = static_cast<int32_t>(f);
+      }
+    }
+  }
+  return topo;
+}
+
+}  // namespace tetpress::compress_detail

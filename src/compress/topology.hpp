@@ -1,0 +1,45 @@
+// Adjacency of a tet mesh as CSR arrays for the compression stage: vertex->tets, the edge
+// list with vertex->edges, and the boundary faces (one tet) with vertex->boundary faces.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "tetpress/tet_mesh.hpp"
+
+namespace tetpress::compress_detail {
+
+struct Csr {
+  std::vector<int64_t> start;  // size n + 1
+  std::vector<int32_t> item;
+  int64_t begin(std::size_t i) const { return start[i]; }
+  int64_t end(std::size_t i) const { return start[i + 1]; }
+};
+
+struct MeshTopology {
+  Csr vertex_tets;  // item = tet * 4 + local index, per vertex in increasing tet order
+  std::vector<std::array<int32_t, 2>> edges;  // (a, b), a < b, sorted
+  Csr vertex_edges;  // item = edge * 2 + (0 if the vertex is edges[e][0], 1 otherwise)
+  std::vector<std::array<int32_t, 3>> boundary_faces;  // outward orientation, sorted by (tet, k)
+  Csr vertex_boundary_faces;                           // item = boundary face index
+};
+
+// tets must index vertices in [0, vertex_count).
+MeshTopology build_topology(std::size_t vertex_count, const std::vector<Tet>& tets);
+
+// The face of a positive tet opposite local vertex k, oriented outward.
+inline std::array<int32_t, 3> outward_face(const Tet& t, int k) {
+  switch (k) {
+    case 0:
+      return {t[1], t[2], t[3]};
+    case 1:
+      return {t[0], t[3], t[2]};
+    case 2:
+      return {t[0], t[1], t[3]};
+    default:
+      return {t[0], t[2], t[1]};
+  }
+}
+
+}  // namespace tetpress::compress_detail
