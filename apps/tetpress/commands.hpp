@@ -24,6 +24,7 @@ struct MeshCommandOptions {
   std::string msh_version = "4.1";
   bool binary = false;
   bool allow_open = false;
+  bool allow_self_intersections = false;
   bool quiet = false;
   bool show_progress = false;        // stderr is a terminal and not --quiet
 };

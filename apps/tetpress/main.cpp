@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"4.1", "2.2"}));
   app.add_flag("--binary", mesh.binary, "Binary MSH output");
   app.add_flag("--allow-open", mesh.allow_open, "Mesh models whose regions are not closed (winding numbers)");
+  app.add_flag("--allow-self-intersections", mesh.allow_self_intersections,
+               "Mesh a boundary that intersects itself (inside/outside then come from winding numbers)");
   app.get_option("--max-level")->excludes(app.get_option("--edge-length"));
 
   tetpress::app::InfoOptions info;

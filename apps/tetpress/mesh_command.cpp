@@ -13,7 +13,9 @@
 
 #include "commands.hpp"
 #include "model_json.hpp"
+#include "tetpress/distance.hpp"
 #include "tetpress/errors.hpp"
+#include "tetpress/fidelity.hpp"
 #include "tetpress/io.hpp"
 #include "tetpress/model_check.hpp"
 #include "tetpress/pipeline.hpp"
@@ -85,6 +87,14 @@ void write_text_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
+// Volume enclosed by the model: the sum over its non-exterior regions.
+double input_volume(const ModelCheck& check) {
+  double volume = 0.0;
+  for (const RegionFacts& region : check.regions)
+    if (region.id != 0) volume += region.enclosed_volume;
+  return volume;
+}
+
 nlohmann::json quality_json(const QualitySummary& q) {
   nlohmann::json regions = nlohmann::json::array();
   for (const RegionQuality& r : q.regions)
@@ -116,6 +126,14 @@ int run_mesh(const MeshCommandOptions& options) {
   ModelCheckOptions check_options;
   check_options.allow_open = options.allow_open;
   const ModelCheck check = check_model(model, check_options);
+  if (!options.allow_self_intersections) {
+    const SelfIntersectionReport crossings = count_self_intersections(model, 1);
+    if (crossings.total() > 0)
+      throw InvalidInput(fmt::format(
+          "{}: the boundary intersects itself ({} crossing triangle pairs, e.g. triangles {} and {}), so inside and "
+          "outside are not defined; repair it first or pass --allow-self-intersections",
+          model.source, crossings.total(), crossings.examples.front().first, crossings.examples.front().second));
+  }
   for (const std::string& warning : check.warnings) spdlog::warn("{}", warning);
 
   MeshOptions mesh_options;
@@ -138,11 +156,19 @@ int run_mesh(const MeshCommandOptions& options) {
     throw MeshingFailed(fmt::format("{} inverted and {} zero-volume tets: refusing to write them", quality.n_inverted,
                                     quality.n_zero_volume));
 
+  // How far the boundary is from the input (not part of the meshing time).
+  const auto evaluate_start = std::chrono::steady_clock::now();
+  const bool fitted = stop_after == PipelineStage::compress || stop_after == PipelineStage::finish;
+  const Fidelity fidelity = fitted ? measure_fidelity(model, result.mesh) : Fidelity{};
+  const double evaluate_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - evaluate_start).count();
+
   WriteOptions write_options;
   write_options.msh_version = options.msh_version;
   write_options.binary = options.binary;
   write_tet_mesh(options.output, result.mesh, write_options);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - evaluate_seconds;
 
   if (!options.report.empty()) {
     nlohmann::json timings = nlohmann::json::object();
@@ -176,6 +202,21 @@ int run_mesh(const MeshCommandOptions& options) {
           {"mean_distance_left", stats.mean_distance_left},
           {"min_height_ratio", stats.min_height_ratio}}},
         {"quality", quality_json(quality)},
+        {"fidelity",
+         {{"measured", fitted},
+          {"bbox_diagonal", fidelity.diagonal},
+          {"hausdorff", fidelity.hausdorff()},
+          {"hausdorff_rel", fidelity.diagonal > 0 ? fidelity.hausdorff() / fidelity.diagonal : 0.0},
+          {"hausdorff_over_finest_edge", fidelity.hausdorff() / stats.finest_edge_length},
+          {"mean_symmetric", fidelity.mean_symmetric()},
+          {"mesh_to_input", {{"max", fidelity.mesh_to_input.max}, {"mean", fidelity.mesh_to_input.mean},
+                             {"samples", fidelity.mesh_to_input.samples}}},
+          {"input_to_mesh", {{"max", fidelity.input_to_mesh.max}, {"mean", fidelity.input_to_mesh.mean},
+                             {"samples", fidelity.input_to_mesh.samples}}},
+          {"volume_input", input_volume(check)},
+          {"volume_mesh", quality.total_volume},
+          {"volume_error_rel", input_volume(check) > 0 ? quality.total_volume / input_volume(check) - 1.0 : 0.0}}},
+        {"evaluate_seconds", evaluate_seconds},
         {"seconds", timings},
         {"total_seconds", seconds},
         {"tets_per_second", seconds > 0.0 ? static_cast<double>(quality.n_tets) / seconds : 0.0}};
@@ -188,6 +229,12 @@ int run_mesh(const MeshCommandOptions& options) {
     std::cerr << fmt::format("tetpress: dihedral angles {:.2f}..{:.2f} deg, radius ratio min {:.3f}, inverted {}\n",
                              quality.min_dihedral_deg, quality.max_dihedral_deg, quality.min_radius_ratio,
                              quality.n_inverted);
+    if (fitted)
+      std::cerr << fmt::format("tetpress: boundary distance to the input: Hausdorff {:.4g} ({:.3f}% of the diagonal, "
+                               "{:.2f} x finest edge), mean {:.3g}; volume {:+.3f}%\n",
+                               fidelity.hausdorff(), 100.0 * fidelity.hausdorff() / fidelity.diagonal,
+                               fidelity.hausdorff() / result.stats.finest_edge_length, fidelity.mean_symmetric(),
+                               100.0 * (quality.total_volume / input_volume(check) - 1.0));
   }
   return 0;
 }
