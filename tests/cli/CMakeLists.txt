@@ -1,3 +1,15 @@
 # Command-line tests: they run the tetpress program (so they depend on it being built).
-tetpress_test(cli SOURCES test_info.cpp test_bad_input.cpp test_mesh_command.cpp DEPS nlohmann_json::nlohmann_json LABELS regression)
+tetpress_test(cli SOURCES test_info.cpp test_bad_input.cpp test_mesh_command.cpp DEPS nlohmann_json::nlohmann_json
+              LABELS regression)
 add_dependencies(test_cli tetpress)
+
+# End-to-end meshing of the shared models, judged by ../shared/tools/tetquality. The
+# ~1M-tet cases carry the label "slow" (optional: ctest -L slow).
+add_executable(test_mesh_models test_mesh_models.cpp)
+target_include_directories(test_mesh_models PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(test_mesh_models PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main tetpress_flags)
+target_compile_definitions(test_mesh_models PRIVATE TETPRESS_DATA_DIR="${TETPRESS_DATA_DIR}"
+  TETPRESS_BINARY="$<TARGET_FILE:tetpress>" TETPRESS_TETQUALITY="${PROJECT_SOURCE_DIR}/../shared/tools/tetquality")
+add_dependencies(test_mesh_models tetpress)
+gtest_discover_tests(test_mesh_models TEST_FILTER "-*MeshModelsFine*" PROPERTIES LABELS regression TIMEOUT 600)
+gtest_discover_tests(test_mesh_models TEST_FILTER "*MeshModelsFine*" TEST_SUFFIX ".slow" PROPERTIES LABELS slow TIMEOUT 1800)
