@@ -17,25 +17,11 @@ namespace tetpress {
 
 namespace {
 
-// Signed solid angle of triangle (a, b, c) seen from p (Van Oosterom & Strackee 1983):
-// positive when p is on the side the normal points away from.
-double triangle_solid_angle_at(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ra = a - p;
-  const Vec3 rb = b - p;
-  const Vec3 rc = c - p;
-  const double la = norm(ra);
-  const double lb = norm(rb);
-  const double lc = norm(rc);
-  const double numerator = dot(ra, cross(rb, rc));
-  const double denominator = la * lb * lc + dot(ra, rb) * lc + dot(ra, rc) * lb + dot(rb, rc) * la;
-  return 2.0 * std::atan2(numerator, denominator);
-}
-
 // Winding number of p with respect to a surface (1 inside an outward closed surface).
 double winding_number(const SurfaceMesh& s, const Vec3& p) {
   double total = 0.0;
   for (const Triangle& t : s.triangles) {
-    total += triangle_solid_angle_at(p, s.vertices[static_cast<std::size_t>(t[0])],
+    total += solid_angle(p, s.vertices[static_cast<std::size_t>(t[0])],
                                      s.vertices[static_cast<std::size_t>(t[1])],
                                      s.vertices[static_cast<std::size_t>(t[2])]);
   }
