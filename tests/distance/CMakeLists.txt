@@ -1,3 +1,4 @@
 # tests of this stage: tetpress_test(...)
 tetpress_test(distance SOURCES test_distance.cpp test_models_regression.cpp test_models.cpp
+                      test_feature_size.cpp
               DEPS tetpress_distance nlohmann_json::nlohmann_json TBB::tbb)
