@@ -20,6 +20,7 @@ struct MeshCommandOptions {
   std::string edge_length;           // "0.01" (model units) or "1%" (of the bbox diagonal)
   int min_level = 0;
   double coarse_cell = 0.0;
+  int feature_levels = 3;
   std::string stop_after = "finish";  // grid | dmesh | compress | finish
   std::string msh_version = "4.1";
   bool binary = false;

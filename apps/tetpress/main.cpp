@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   app.add_option("--min-level", mesh.min_level, "Refine every tet at least this far")->check(CLI::Range(0, 60));
   app.add_option("--coarse-cell", mesh.coarse_cell, "Side of a level-0 cube (default: longest bbox side / 4)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--feature-levels", mesh.feature_levels,
+                 "Extra bisection levels allowed where the model is thinner than the finest edge (0: off)")
+      ->check(CLI::Range(0, 12));
   app.add_option("--report", mesh.report, "Write the JSON report to this file");
   app.add_option("--stop-after", mesh.stop_after, "Write the mesh of this stage and stop: grid | dmesh | compress")
       ->check(CLI::IsMember({"grid", "dmesh", "compress", "finish"}));

@@ -141,6 +141,7 @@ int run_mesh(const MeshCommandOptions& options) {
   mesh_options.edge_length = parse_edge_length(options.edge_length, check.bbox.diagonal());
   mesh_options.min_level = options.min_level;
   mesh_options.coarse_cell = options.coarse_cell;
+  mesh_options.feature_levels = options.feature_levels;
   mesh_options.stop_after = stop_after;
 
   ProgressFn progress;
@@ -181,6 +182,8 @@ int run_mesh(const MeshCommandOptions& options) {
          {{"max_level", stats.max_level},
           {"finest_edge_length", stats.finest_edge_length},
           {"coarse_cell", stats.coarse_cell},
+          {"feature_levels", options.feature_levels},
+          {"feature_max_level", stats.feature_max_level},
           {"min_level", options.min_level},
           {"stop_after", options.stop_after},
           {"output", options.output.string()}}},

@@ -23,6 +23,10 @@ struct MeshOptions {
   double edge_length = 0.0;
   int min_level = 0;          // every tet is refined at least this far (bisections)
   double coarse_cell = 0.0;   // level-0 cube side, model units; <= 0: longest bbox side / 4
+  // Thin parts: near the boundary, tets are split further (up to this many levels past the
+  // finest, i.e. edges down to 2^(-levels/3) of it) while their mean edge exceeds the local
+  // inner medial radius of the model (its half-thickness). 0: the paper's criterion only.
+  int feature_levels = 3;
   PipelineStage stop_after = PipelineStage::finish;
   DMeshParams dmesh;
   CompressParams compress;
@@ -34,7 +38,8 @@ struct StageTiming {
 };
 
 struct PipelineStats {
-  int max_level = 0;              // the level used
+  int max_level = 0;              // the level of the finest edge asked for
+  int feature_max_level = 0;      // the deepest level allowed in thin parts
   double finest_edge_length = 0;  // mean edge length of a tet at max_level
   double coarse_cell = 0;
   int64_t grid_tets = 0;

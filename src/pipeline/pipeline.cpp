@@ -129,11 +129,32 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
   spdlog::info("grid: level {} (finest mean edge {:.4g}, coarse cell {:.4g})", stats.max_level,
                stats.finest_edge_length, stats.coarse_cell);
 
+  // Thin parts: the inner medial radius at each boundary vertex bounds the edge length there.
+  std::vector<double> medial_radius;
+  const double finest_edge = stats.finest_edge_length;
+  if (options.feature_levels > 0) {
+    const StageClock clock(stats, "feature size");
+    FeatureSizeParams feature_params;
+    feature_params.max_radius_fraction = std::min(0.5, 2.0 * finest_edge / box.diagonal());
+    // Thin parts (inner radius) and narrow gaps or pockets (outer radius) alike.
+    medial_radius = inner_medial_radius(model, *distance, feature_params);
+    const std::vector<double> outer = outer_medial_radius(model, *distance, feature_params);
+    for (std::size_t v = 0; v < medial_radius.size(); ++v) medial_radius[v] = std::min(medial_radius[v], outer[v]);
+  }
+  stats.feature_max_level = stats.max_level + std::max(0, options.feature_levels);
+  grid_params.max_level = stats.feature_max_level;
+
   report(progress, "grid", 0.0);
   {
     const StageClock clock(stats, "grid");
     const BmtGrid grid = build_bmt(box, grid_params, [&](const Vec3& centroid, double radius) {
-      return distance->any_within(centroid, radius);
+      if (!distance->any_within(centroid, radius)) return false;
+      if (radius > finest_edge * (1.0 + 1e-9)) return true;  // the paper's criterion to the finest level
+      if (medial_radius.empty()) return false;
+      const Triangle& nearest = model.triangles[static_cast<std::size_t>(distance->nearest(centroid).triangle)];
+      double half_thickness = medial_radius[static_cast<std::size_t>(nearest[0])];
+      for (const int32_t v : nearest) half_thickness = std::min(half_thickness, medial_radius[static_cast<std::size_t>(v)]);
+      return radius > half_thickness;
     });
     stats.grid_split_diamonds = static_cast<int64_t>(grid.split_count());
     result.mesh = extract_bmt_mesh(grid);
