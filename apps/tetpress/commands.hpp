@@ -20,12 +20,13 @@ struct MeshCommandOptions {
   std::string edge_length;           // "0.01" (model units) or "1%" (of the bbox diagonal)
   int min_level = 0;
   double coarse_cell = 0.0;
-  int feature_levels = 3;
+  int feature_levels = 6;
   std::string stop_after = "finish";  // grid | dmesh | compress | finish
   std::string msh_version = "4.1";
   bool binary = false;
   bool allow_open = false;
   bool allow_self_intersections = false;
+  bool finish = true;
   bool quiet = false;
   bool show_progress = false;        // stderr is a terminal and not --quiet
 };

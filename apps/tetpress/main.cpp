@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   app.add_flag("--allow-open", mesh.allow_open, "Mesh models whose regions are not closed (winding numbers)");
   app.add_flag("--allow-self-intersections", mesh.allow_self_intersections,
                "Mesh a boundary that intersects itself (inside/outside then come from winding numbers)");
+  app.add_flag("!--no-finish", mesh.finish, "Skip the quality-improving finishing stage");
   app.get_option("--max-level")->excludes(app.get_option("--edge-length"));
 
   tetpress::app::InfoOptions info;

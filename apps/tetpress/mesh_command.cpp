@@ -142,6 +142,7 @@ int run_mesh(const MeshCommandOptions& options) {
   mesh_options.min_level = options.min_level;
   mesh_options.coarse_cell = options.coarse_cell;
   mesh_options.feature_levels = options.feature_levels;
+  mesh_options.finish = options.finish;
   mesh_options.stop_after = stop_after;
 
   ProgressFn progress;
@@ -204,6 +205,13 @@ int run_mesh(const MeshCommandOptions& options) {
           {"max_distance_left", stats.max_distance_left},
           {"mean_distance_left", stats.mean_distance_left},
           {"min_height_ratio", stats.min_height_ratio}}},
+        {"finish",
+         {{"run", stats.finished},
+          {"min_dihedral_before_deg", stats.finish_min_dihedral_before},
+          {"max_dihedral_before_deg", stats.finish_max_dihedral_before},
+          {"vertices_moved", stats.finish_vertices_moved},
+          {"halted_placed", stats.finish_pending_placed},
+          {"max_distance_left", stats.max_distance_left_after_finish}}},
         {"quality", quality_json(quality)},
         {"fidelity",
          {{"measured", fitted},

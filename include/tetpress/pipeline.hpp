@@ -10,6 +10,7 @@
 #include "tetpress/boundary_model.hpp"
 #include "tetpress/compress.hpp"
 #include "tetpress/dmesh.hpp"
+#include "tetpress/finish.hpp"
 #include "tetpress/tet_mesh.hpp"
 
 namespace tetpress {
@@ -26,10 +27,12 @@ struct MeshOptions {
   // Thin parts: near the boundary, tets are split further (up to this many levels past the
   // finest, i.e. edges down to 2^(-levels/3) of it) while their mean edge exceeds the local
   // inner medial radius of the model (its half-thickness). 0: the paper's criterion only.
-  int feature_levels = 3;
+  int feature_levels = 6;
   PipelineStage stop_after = PipelineStage::finish;
   DMeshParams dmesh;
   CompressParams compress;
+  bool finish = true;  // run the quality-improving finishing stage (PipelineStage::finish)
+  FinishParams finish_params;
 };
 
 struct StageTiming {
@@ -55,6 +58,13 @@ struct PipelineStats {
   double max_distance_left = 0.0;
   double mean_distance_left = 0.0;
   double min_height_ratio = 1.0;
+  // Finishing (when run).
+  bool finished = false;
+  double finish_min_dihedral_before = 0.0;
+  double finish_max_dihedral_before = 0.0;
+  int64_t finish_vertices_moved = 0;
+  int64_t finish_pending_placed = 0;
+  double max_distance_left_after_finish = 0.0;
   std::vector<StageTiming> timings;
 };
 

@@ -232,8 +232,30 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
   spdlog::info("compress: {} steps, {} of {} marked vertices arrived, {} halted (max distance left {:.3g})",
                stats.compress_steps, stats.arrived, stats.marked, stats.stuck + stats.still_moving,
                stats.max_distance_left);
-  label_by_centroid(result.mesh, model, *distance);
   report(progress, "compress", 1.0);
+
+  if (options.stop_after == PipelineStage::finish && options.finish) {
+    const StageClock clock(stats, "finish");
+    report(progress, "finish", 0.0);
+    std::vector<uint8_t> pending(result.mesh.vertices.size(), 0);
+    for (std::size_t v = 0; v < pending.size(); ++v) pending[v] = result.marked[v] && !result.arrived[v] ? 1 : 0;
+    const ProjectionFn project = [&](const Vec3& p) { return hull_distance->nearest(p).closest; };
+    FinishResult finished = finish_mesh(result.mesh, result.arrived, pending, project, options.finish_params);
+    if (finished.inverted_after > 0)
+      throw MeshingFailed(fmt::format("finishing left {} inverted tets", finished.inverted_after));
+    result.arrived = std::move(finished.on_surface);
+    stats.finished = true;
+    stats.finish_min_dihedral_before = finished.min_dihedral_before_deg;
+    stats.finish_max_dihedral_before = finished.max_dihedral_before_deg;
+    stats.finish_vertices_moved = finished.vertices_moved;
+    stats.finish_pending_placed = finished.pending_placed;
+    stats.max_distance_left_after_finish = finished.max_pending_distance_after;
+    spdlog::info("finish: dihedral {:.2f}..{:.2f} -> {:.2f}..{:.2f} deg, {} vertices moved, {} of {} halted placed",
+                 finished.min_dihedral_before_deg, finished.max_dihedral_before_deg, finished.min_dihedral_after_deg,
+                 finished.max_dihedral_after_deg, finished.vertices_moved, finished.pending_placed, finished.pending);
+    report(progress, "finish", 1.0);
+  }
+  label_by_centroid(result.mesh, model, *distance);
   return result;
 }
 
