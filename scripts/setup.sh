@@ -7,7 +7,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libgtest-dev libbenchmark-dev
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libtbb-dev
-  libcgal-dev libgmp-dev libmpfr-dev           # bench only: CGAL's AABB tree for comparison
+  libcgal-dev libgmp-dev libmpfr-dev tetgen    # bench only: CGAL's AABB tree and TetGen for comparison
   python3-numpy python3-scipy python3-meshio    # ../shared/tools/tetquality and read-back tests
   gmsh python3-gmsh                             # read-back tests of the writers
 )
