@@ -11,6 +11,9 @@ struct FidelityParams {
   // Sample spacing on each triangle (barycentric grid, sub-edge <= spacing), as a fraction of
   // the reference bbox diagonal; every triangle contributes at least its corners.
   double spacing_fraction = 2e-3;
+  // Triangles whose samples could hide a distance larger than the maximum found by more
+  // than this (fraction of the diagonal) are sampled again, finer (as tetquality does).
+  double tolerance_fraction = 1e-4;
 };
 
 struct OneSidedDistance {

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_for.h>
+#include <vector>
 
 #include "tetpress/distance.hpp"
 #include "tetpress/quality.hpp"
@@ -14,54 +14,76 @@
 namespace tetpress {
 namespace {
 
-struct Accumulator {
+// Distances from the samples of one triangle on an n-division barycentric grid.
+struct TriangleSamples {
   double max = 0.0;
-  double weighted_sum = 0.0;
-  double area = 0.0;
-  int64_t samples = 0;
+  double mean = 0.0;
+  int64_t count = 0;
 };
 
-// Samples every triangle of `source` on a barycentric grid and measures distances to `target`.
-OneSidedDistance sample_distances(const BoundaryModel& source, const BoundaryDistance& target, double spacing) {
-  const auto combine = [](Accumulator a, const Accumulator& b) {
-    a.max = std::max(a.max, b.max);
-    a.weighted_sum += b.weighted_sum;
-    a.area += b.area;
-    a.samples += b.samples;
-    return a;
-  };
-  const Accumulator total = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, source.triangles.size(), 256), Accumulator{},
-      [&](const tbb::blocked_range<std::size_t>& range, Accumulator acc) {
-        for (std::size_t t = range.begin(); t != range.end(); ++t) {
-          const Triangle& tri = source.triangles[t];
-          const Vec3& a = source.vertices[static_cast<std::size_t>(tri[0])];
-          const Vec3& b = source.vertices[static_cast<std::size_t>(tri[1])];
-          const Vec3& c = source.vertices[static_cast<std::size_t>(tri[2])];
-          const double longest = std::max({norm(b - a), norm(c - b), norm(a - c)});
-          const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
-          double sum = 0.0;
-          int count = 0;
-          for (int i = 0; i <= n; ++i) {
-            for (int j = 0; i + j <= n; ++j) {
-              const double u = static_cast<double>(i) / n;
-              const double v = static_cast<double>(j) / n;
-              const Vec3 p = a + u * (b - a) + v * (c - a);
-              const double d = target.nearest(p).distance;
-              acc.max = std::max(acc.max, d);
-              sum += d;
-              ++count;
-            }
-          }
-          const double area = 0.5 * norm(triangle_area_vector(a, b, c));
-          acc.weighted_sum += area * sum / count;
-          acc.area += area;
-          acc.samples += count;
-        }
-        return acc;
-      },
-      combine);
-  return {total.max, total.area > 0.0 ? total.weighted_sum / total.area : 0.0, total.samples};
+TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, int n, const BoundaryDistance& target) {
+  TriangleSamples samples;
+  double sum = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; i + j <= n; ++j) {
+      const Vec3 p = a + (static_cast<double>(i) / n) * (b - a) + (static_cast<double>(j) / n) * (c - a);
+      const double d = target.nearest(p).distance;
+      samples.max = std::max(samples.max, d);
+      sum += d;
+      ++samples.count;
+    }
+  }
+  samples.mean = sum / static_cast<double>(samples.count);
+  return samples;
+}
+
+// Samples every triangle of `source` on a barycentric grid (sub-edge <= spacing) and measures
+// the distances to `target`. Then, as tetquality does, triangles whose samples could hide a
+// larger distance (their max + sub-edge / sqrt 3 exceeds the global max by more than
+// `tolerance`: the distance is 1-Lipschitz) are sampled again twice as finely, a few rounds.
+OneSidedDistance sample_distances(const BoundaryModel& source, const BoundaryDistance& target, double spacing,
+                                  double tolerance) {
+  const std::size_t count = source.triangles.size();
+  std::vector<int> divisions(count);
+  std::vector<double> sub_edge(count);
+  std::vector<TriangleSamples> samples(count);
+  std::vector<double> area(count);
+  const auto corner = [&](std::size_t t, int k) { return source.vertices[static_cast<std::size_t>(source.triangles[t][static_cast<std::size_t>(k)])]; };
+  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t t) {
+    const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
+    const double longest = std::max({norm(b - a), norm(c - b), norm(a - c)});
+    divisions[t] = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
+    sub_edge[t] = longest / divisions[t];
+    area[t] = 0.5 * norm(triangle_area_vector(a, b, c));
+    samples[t] = sample_triangle(a, b, c, divisions[t], target);
+  });
+  double global_max = 0.0;
+  for (const TriangleSamples& s : samples) global_max = std::max(global_max, s.max);
+  constexpr int kRefinementRounds = 4;
+  for (int round = 0; round < kRefinementRounds; ++round) {
+    std::vector<std::size_t> suspects;
+    for (std::size_t t = 0; t < count; ++t)
+      if (samples[t].max + sub_edge[t] / std::sqrt(3.0) > global_max + tolerance) suspects.push_back(t);
+    if (suspects.empty()) break;
+    tbb::parallel_for(std::size_t{0}, suspects.size(), [&](std::size_t i) {
+      const std::size_t t = suspects[i];
+      divisions[t] *= 2;
+      sub_edge[t] *= 0.5;
+      samples[t] = sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), divisions[t], target);
+    });
+    for (const std::size_t t : suspects) global_max = std::max(global_max, samples[t].max);
+  }
+  OneSidedDistance result;
+  double weighted = 0.0;
+  double total_area = 0.0;
+  for (std::size_t t = 0; t < count; ++t) {
+    result.samples += samples[t].count;
+    weighted += area[t] * samples[t].mean;
+    total_area += area[t];
+  }
+  result.max = global_max;
+  result.mean = total_area > 0.0 ? weighted / total_area : 0.0;
+  return result;
 }
 
 BoundaryModel boundary_of(const TetMesh& mesh) {
@@ -87,8 +109,9 @@ Fidelity measure_fidelity(const BoundaryModel& input, const TetMesh& mesh, const
   if (surface.triangles.empty() || input.triangles.empty()) return fidelity;
   const BoundaryDistance to_input(input);
   const BoundaryDistance to_mesh(surface);
-  fidelity.mesh_to_input = sample_distances(surface, to_input, spacing);
-  fidelity.input_to_mesh = sample_distances(input, to_mesh, spacing);
+  const double tolerance = params.tolerance_fraction * fidelity.diagonal;
+  fidelity.mesh_to_input = sample_distances(surface, to_input, spacing, tolerance);
+  fidelity.input_to_mesh = sample_distances(input, to_mesh, spacing, tolerance);
   return fidelity;
 }
 
