@@ -40,6 +40,143 @@ double parallel_min(std::size_t count, Fn&& fn) {
       [](double a, double b) { return std::min(a, b); });
 }
 
+// The altitude-spring force on one tet corner and the tet's current smallest height, stored
+// at the corner's slot of the vertex->tets CSR so that the per-vertex gather reads memory in
+// order.
+struct CornerForce {
+  Vec3 f;
+  double minh = 0.0;
+};
+
+constexpr std::size_t kLanes = 2;  // the loads below fill exactly two lanes
+// kLanes doubles, element-wise arithmetic (GCC/Clang vector extension; IEEE per lane).
+typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+
+// std::max and std::min per lane.
+inline Lanes lane_max(Lanes a, Lanes b) {
+  return a < b ? b : a;
+}
+inline Lanes lane_min(Lanes a, Lanes b) {
+  return b < a ? b : a;
+}
+
+// Altitude springs (4 per tet, reaction on the face), smallest current height and the min
+// height ratio of tets [t0, t1), kLanes tets at a time in vector registers. The arithmetic is that of
+// tet_geometry + altitude_forces and of the height loops, operation by operation in the same order, so the
+// results are bitwise the same; the min over k of vol6 / d_k is taken as vol6 / max d_k (vol6 > 0) or vol6 /
+// min d_k (vol6 <= 0), exact since a correctly rounded division is monotone in its denominator.
+double altitude_range(std::size_t t0, std::size_t t1, const std::vector<Tet>& tets,
+                      const std::vector<Vec3>& x, const std::vector<std::array<double, 4>>& h0, double ks,
+                      const std::vector<int32_t>& corner_slot, std::vector<CornerForce>& corner) {
+  double rmin = 1.0e300;
+  for (std::size_t b = t0; b < t1; b += kLanes) {
+    const std::size_t lanes = std::min(kLanes, t1 - b);
+    const std::size_t ta = b, tb = b + (lanes > 1 ? 1 : 0);  // a lone last tet is repeated
+    Lanes px[4], py[4], pz[4], hh[4];
+    for (std::size_t c = 0; c < 4; ++c) {
+      const Vec3& pa = x[static_cast<std::size_t>(tets[ta][c])];
+      const Vec3& pb = x[static_cast<std::size_t>(tets[tb][c])];
+      px[c] = Lanes{pa.x, pb.x};
+      py[c] = Lanes{pa.y, pb.y};
+      pz[c] = Lanes{pa.z, pb.z};
+      hh[c] = Lanes{h0[ta][c], h0[tb][c]};
+    }
+    const Lanes e1x = px[1] - px[0], e1y = py[1] - py[0], e1z = pz[1] - pz[0];
+    const Lanes e2x = px[2] - px[0], e2y = py[2] - py[0], e2z = pz[2] - pz[0];
+    const Lanes e3x = px[3] - px[0], e3y = py[3] - py[0], e3z = pz[3] - pz[0];
+    Lanes nx[4], ny[4], nz[4];
+    nx[1] = e2y * e3z - e2z * e3y;
+    ny[1] = e2z * e3x - e2x * e3z;
+    nz[1] = e2x * e3y - e2y * e3x;
+    nx[2] = e3y * e1z - e3z * e1y;
+    ny[2] = e3z * e1x - e3x * e1z;
+    nz[2] = e3x * e1y - e3y * e1x;
+    nx[3] = e1y * e2z - e1z * e2y;
+    ny[3] = e1z * e2x - e1x * e2z;
+    nz[3] = e1x * e2y - e1y * e2x;
+    nx[0] = -((nx[1] + nx[2]) + nx[3]);
+    ny[0] = -((ny[1] + ny[2]) + ny[3]);
+    nz[0] = -((nz[1] + nz[2]) + nz[3]);
+    const Lanes vol6 = nx[1] * e1x + ny[1] * e1y + nz[1] * e1z;
+    Lanes q[4], sq[4], gx[4], gy[4], gz[4];
+    for (int k = 0; k < 4; ++k) {
+      q[k] = nx[k] * nx[k] + ny[k] * ny[k] + nz[k] * nz[k];
+      for (std::size_t l = 0; l < kLanes; ++l) sq[k][l] = std::sqrt(q[k][l]);
+      gx[k] = Lanes{};
+      gy[k] = gx[k];
+      gz[k] = gx[k];
+    }
+    for (int k = 0; k < 4; ++k) {
+      const Lanes h = vol6 / sq[k];
+      const Lanes magnitude = ks * (hh[k] * hh[k] / h - h);
+      const Lanes c = magnitude / sq[k];
+      const Lanes fkx = c * nx[k], fky = c * ny[k], fkz = c * nz[k];
+      for (int j = 0; j < 4; ++j) {
+        if (j == k) {
+          gx[j] = gx[j] + fkx;
+          gy[j] = gy[j] + fky;
+          gz[j] = gz[j] + fkz;
+        } else {
+          const Lanes w = (nx[j] * nx[k] + ny[j] * ny[k] + nz[j] * nz[k]) / q[k];
+          gx[j] = gx[j] + w * fkx;
+          gy[j] = gy[j] + w * fky;
+          gz[j] = gz[j] + w * fkz;
+        }
+      }
+    }
+    Lanes smax = sq[0], dmax = sq[0] * hh[0], dmin = dmax;
+    for (int k = 1; k < 4; ++k) {
+      const Lanes d = sq[k] * hh[k];
+      smax = lane_max(smax, sq[k]);
+      dmax = lane_max(dmax, d);
+      dmin = lane_min(dmin, d);
+    }
+    const Lanes minh = vol6 / smax;
+    const Lanes ratio = vol6 / (vol6 > 0.0 ? dmax : dmin);
+    for (std::size_t l = 0; l < lanes; ++l) {
+      for (std::size_t k = 0; k < 4; ++k) {
+        CornerForce& c = corner[static_cast<std::size_t>(corner_slot[(b + l) * 4 + k])];
+        c.f = Vec3{gx[k][l], gy[k][l], gz[k][l]};
+        c.minh = minh[l];
+      }
+      rmin = std::min(rmin, ratio[l]);
+    }
+  }
+  return rmin;
+}
+
+// Edge spring forces of edges [e0, e1), two at a time: edge_force's arithmetic per lane, in
+// the same order (bitwise the same), stored at both endpoints' vertex->edges slots.
+void edge_range(std::size_t e0, std::size_t e1, const std::vector<std::array<int32_t, 2>>& edges,
+                const std::vector<Vec3>& x, const std::vector<Vec3>& v, const std::vector<double>& rest,
+                double ks, double kd, const std::vector<int32_t>& edge_slot, std::vector<Vec3>& edge_f) {
+  for (std::size_t b = e0; b < e1; b += kLanes) {
+    const std::size_t lanes = std::min(kLanes, e1 - b);
+    const std::size_t ea = b, eb = b + (lanes > 1 ? 1 : 0);
+    const auto ia = static_cast<std::size_t>(edges[ea][0]), ja = static_cast<std::size_t>(edges[ea][1]);
+    const auto ib = static_cast<std::size_t>(edges[eb][0]), jb = static_cast<std::size_t>(edges[eb][1]);
+    const Lanes dx = Lanes{x[ia].x, x[ib].x} - Lanes{x[ja].x, x[jb].x};
+    const Lanes dy = Lanes{x[ia].y, x[ib].y} - Lanes{x[ja].y, x[jb].y};
+    const Lanes dz = Lanes{x[ia].z, x[ib].z} - Lanes{x[ja].z, x[jb].z};
+    const Lanes len2 = dx * dx + dy * dy + dz * dz;
+    const Lanes len = Lanes{std::sqrt(len2[0]), std::sqrt(len2[1])};
+    const Lanes ux = dx / len, uy = dy / len, uz = dz / len;
+    const Lanes wx = Lanes{v[ia].x, v[ib].x} - Lanes{v[ja].x, v[jb].x};
+    const Lanes wy = Lanes{v[ia].y, v[ib].y} - Lanes{v[ja].y, v[jb].y};
+    const Lanes wz = Lanes{v[ia].z, v[ib].z} - Lanes{v[ja].z, v[jb].z};
+    const Lanes tension = ks * (len - Lanes{rest[ea], rest[eb]}) + kd * (wx * ux + wy * uy + wz * uz);
+    const Lanes zero{};
+    const Lanes fx = len > 0.0 ? -tension * ux : zero;
+    const Lanes fy = len > 0.0 ? -tension * uy : zero;
+    const Lanes fz = len > 0.0 ? -tension * uz : zero;
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const Vec3 f{fx[l], fy[l], fz[l]};
+      edge_f[static_cast<std::size_t>(edge_slot[2 * (b + l)])] = f;
+      edge_f[static_cast<std::size_t>(edge_slot[2 * (b + l) + 1])] = -f;
+    }
+  }
+}
+
 void check_params(const CompressParams& p) {
   auto fail = [](const char* what) { throw InvalidInput(std::string("compress: bad parameter: ") + what); };
   if (!(p.ks > 0.0)) fail("ks must be > 0");
@@ -206,10 +343,21 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
   const double hfrac = params.min_height_fraction, sfrac = params.max_step_fraction;
   const bool semi = params.integrator == CompressIntegrator::semi_implicit_euler;
 
+  const bool fast_altitude = params.altitude_springs_per_tet == 4 && params.reaction_to_face;
   std::vector<Vec3> v(n, Vec3{}), xt(n), vtr(n);
-  std::vector<Vec3> edge_f(ne);
-  std::vector<std::array<Vec3, 4>> tet_f(nt);
-  std::vector<double> tet_minh(nt), step_limit2(n, 0.0);
+  // Per-step spring results at their CSR slots (gathered in order): edge forces at the
+  // vertex->edges slots (negated for the second endpoint: x + (-f) == x - f exactly), altitude
+  // forces and smallest heights at the vertex->tets slots.
+  std::vector<int32_t> corner_slot(nt * 4), edge_slot(ne * 2);
+  for (std::size_t s = 0; s < vt_csr.item.size(); ++s) {
+    corner_slot[static_cast<std::size_t>(vt_csr.item[s])] = static_cast<int32_t>(s);
+  }
+  for (std::size_t s = 0; s < ve_csr.item.size(); ++s) {
+    edge_slot[static_cast<std::size_t>(ve_csr.item[s])] = static_cast<int32_t>(s);
+  }
+  std::vector<Vec3> edge_f(ve_csr.item.size());
+  std::vector<CornerForce> corner_f(vt_csr.item.size());
+  std::vector<double> step_limit2(n, 0.0);
   std::vector<uint8_t> moving(n, 0), halted(n, 0), arriving(n, 0), bad(nt, 0), newly(n, 0);
   std::vector<int64_t> tet_stamp(nt, -1);
   int64_t stamp = 0;  // one per fixed-point round, never reused
@@ -248,27 +396,38 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
   };
 
   while (step < params.max_steps && !all_done()) {
-    // 1. Edge spring forces (force on the first endpoint).
-    parallel_each(ne, [&](std::size_t e) {
-      const auto a = static_cast<std::size_t>(topo.edges[e][0]);
-      const auto b = static_cast<std::size_t>(topo.edges[e][1]);
-      edge_f[e] = edge_force(x[a], x[b], v[a], v[b], rest[e], ks, kd);
+    // 1. Edge spring forces, at both endpoints' slots.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ne, kGrain), [&](const auto& r) {
+      edge_range(r.begin(), r.end(), topo.edges, x, v, rest, ks, kd, edge_slot, edge_f);
     });
     // 2. Altitude spring forces and current smallest heights.
     // The ratio height / initial height of this state is reduced on the way (min is exact in
-    // any order, so this stays deterministic).
-    const double ratio = parallel_min(nt, [&](std::size_t t) {
-      const auto g = tet_geometry(corner(x, t, 0), corner(x, t, 1), corner(x, t, 2), corner(x, t, 3));
-      tet_f[t] = altitude_forces(g, h0_spring[t], ks, params.reaction_to_face);
-      double nmax = 0.0, r = 1.0e300;
-      for (int k = 0; k < 4; ++k) {
-        const double n2 = squared_norm(g.n[static_cast<std::size_t>(k)]);
-        nmax = std::max(nmax, n2);
-        r = std::min(r, g.vol6 / (std::sqrt(n2) * h0_all[t][static_cast<std::size_t>(k)]));
-      }
-      tet_minh[t] = g.vol6 / std::sqrt(nmax);
-      return r;
-    });
+    // any order, so this stays deterministic). Default springs: the vectorized kernel.
+    const double ratio =
+        fast_altitude
+            ? tbb::parallel_reduce(
+                  tbb::blocked_range<std::size_t>(0, nt, kGrain), 1.0e300,
+                  [&](const auto& r, double m) {
+                    return std::min(
+                        m, altitude_range(r.begin(), r.end(), tets, x, h0_all, ks, corner_slot, corner_f));
+                  },
+                  [](double a, double b) { return std::min(a, b); })
+            : parallel_min(nt, [&](std::size_t t) {
+                const auto g =
+                    tet_geometry(corner(x, t, 0), corner(x, t, 1), corner(x, t, 2), corner(x, t, 3));
+                const auto f = altitude_forces(g, h0_spring[t], ks, params.reaction_to_face);
+                double nmax = 0.0, r = 1.0e300;
+                for (int k = 0; k < 4; ++k) {
+                  const double n2 = squared_norm(g.n[static_cast<std::size_t>(k)]);
+                  nmax = std::max(nmax, n2);
+                  r = std::min(r, g.vol6 / (std::sqrt(n2) * h0_all[t][static_cast<std::size_t>(k)]));
+                }
+                const double minh = g.vol6 / std::sqrt(nmax);
+                for (std::size_t k = 0; k < 4; ++k) {
+                  corner_f[static_cast<std::size_t>(corner_slot[t * 4 + k])] = {f[k], minh};
+                }
+                return r;
+              });
     min_ratio = std::min(min_ratio, ratio);
     // 3. Directions of the marked vertices.
     parallel_each(nm, [&](std::size_t m) {
@@ -302,21 +461,12 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
         return;
       }
       Vec3 force{};
-      for (int64_t s = ve_csr.begin(i); s < ve_csr.end(i); ++s) {
-        const int32_t item = ve_csr.item[static_cast<std::size_t>(s)];
-        const Vec3& f = edge_f[static_cast<std::size_t>(item >> 1)];
-        if (item & 1) {
-          force -= f;
-        } else {
-          force += f;
-        }
-      }
+      for (int64_t s = ve_csr.begin(i); s < ve_csr.end(i); ++s) force += edge_f[static_cast<std::size_t>(s)];
       double minh = 1.0e300;
       for (int64_t s = vt_csr.begin(i); s < vt_csr.end(i); ++s) {
-        const int32_t item = vt_csr.item[static_cast<std::size_t>(s)];
-        const auto t = static_cast<std::size_t>(item >> 2);
-        force += tet_f[t][static_cast<std::size_t>(item & 3)];
-        minh = std::min(minh, tet_minh[t]);
+        const CornerForce& c = corner_f[static_cast<std::size_t>(s)];
+        force += c.f;
+        minh = std::min(minh, c.minh);
       }
       const double limit = sfrac * minh;
       step_limit2[i] = limit * limit;
