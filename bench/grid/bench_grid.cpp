@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -45,9 +46,15 @@ void run(const std::string& model, int level, int threads, const std::string& da
     box.extend(tetpress::Vec3{1, 1, 1});
     criterion = [](const tetpress::Vec3& p, double r) { return std::abs(norm(p) - 0.8) <= r; };
   }
+  // Criterion calls, counted (the real criterion is a BVH query: fewer calls is faster).
+  std::atomic<std::size_t> calls{0};
+  const tetpress::BmtCriterion counted = [&](const tetpress::Vec3& p, double r) {
+    calls.fetch_add(1, std::memory_order_relaxed);
+    return criterion(p, r);
+  };
   const long rss0 = max_rss_bytes();
   const auto t0 = Clock::now();
-  const tetpress::BmtGrid grid = build_bmt(box, tetpress::BmtParams{0.0, level, 0}, criterion);
+  const tetpress::BmtGrid grid = build_bmt(box, tetpress::BmtParams{0.0, level, 0}, counted);
   const auto t1 = Clock::now();
   const tetpress::TetMesh mesh = extract_bmt_mesh(grid);
   const auto t2 = Clock::now();
@@ -57,10 +64,10 @@ void run(const std::string& model, int level, int threads, const std::string& da
   const double n = static_cast<double>(mesh.tets.size());
   const double held = static_cast<double>(grid.table().size() * 8 + mesh.tets.size() * 24 +
                                           mesh.vertices.size() * 24);
-  std::printf("| %-6s | %5d | %7d | %11zu | %10zu | %8.3f | %8.3f | %10.2f | %9.1f | %9.1f |\n",
+  std::printf("| %-6s | %5d | %7d | %11zu | %10zu | %8.3f | %8.3f | %10.2f | %9.1f | %9.1f | %10zu |\n",
               model.c_str(), level, threads, mesh.tets.size(), mesh.vertices.size(), refine,
               extract, n / (refine + extract) / 1e6, static_cast<double>(rss1 - rss0) / n,
-              held / n);
+              held / n, calls.load());
   std::fflush(stdout);
 }
 
@@ -72,8 +79,8 @@ int main(int argc, char** argv) {
   std::vector<std::tuple<std::string, int, int>> runs = {
       {"spot", 15, 1}, {"spot", 15, 2}, {"spot", 20, 2}, {"sphere", 17, 1}, {"sphere", 17, 2}};
   if (argc > 4) runs = {{argv[2], std::atoi(argv[3]), std::atoi(argv[4])}};
-  std::printf("| model  | level | threads | leaf tets   | vertices   | refine s | extract s | Mtets/s    | peak B/tet | held B/tet |\n");
-  std::printf("|--------|-------|---------|-------------|------------|----------|----------|------------|-----------|-----------|\n");
+  std::printf("| model  | level | threads | leaf tets   | vertices   | refine s | extract s | Mtets/s    | peak B/tet | held B/tet | criterion calls |\n");
+  std::printf("|--------|-------|---------|-------------|------------|----------|----------|------------|-----------|-----------|------------|\n");
   std::fflush(stdout);
   for (const auto& [model, level, threads] : runs) {
     const pid_t pid = fork();  // one process per run: max RSS is per run

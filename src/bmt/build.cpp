@@ -1,5 +1,5 @@
-// build_bmt: sets up the lattice over the grown box and refines it in rounds: evaluate the
-// pending leaves in parallel, insert the wanted diamonds in sorted order, queue the new leaves.
+// build_bmt: sets up the lattice over the grown box and refines it in rounds: insert the
+// wanted diamonds in sorted order, then evaluate the new leaves in parallel as they are made.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -14,16 +14,6 @@
 namespace tetpress {
 
 namespace {
-
-// A pending leaf: packed vertex keys in Maubach order and its level (40 bytes).
-struct PackedTet {
-  std::array<uint64_t, 4> v;
-  int32_t level;
-};
-
-PackedTet pack_tet(const BmtTet& t) {
-  return {{bmt::pack(t.v[0]), bmt::pack(t.v[1]), bmt::pack(t.v[2]), bmt::pack(t.v[3])}, t.level};
-}
 
 BmtGrid make_lattice(const Box3& box, const BmtParams& params) {
   if (box.empty() || !is_finite(box.min) || !is_finite(box.max)) {
@@ -77,90 +67,104 @@ BmtGrid build_bmt(const Box3& box, const BmtParams& params, const BmtCriterion& 
   for (int l = 0; l <= max_level; ++l) {
     mean_edge[static_cast<std::size_t>(l)] = bmt_mean_edge_length(grid.coarse_cell, l);
   }
-
-  // Pending leaves live in per-thread buffers, reused from round to round (no copies).
-  using Buffers = tbb::enumerable_thread_specific<std::vector<PackedTet>>;
-  Buffers buffers[2];
-  Buffers* pending = &buffers[0];
-  Buffers* next = &buffers[1];
-  std::size_t pending_count = 0;
-  if (max_level > 0) {
-    auto& roots = pending->local();
-    roots.reserve(grid.root_count());
-    for (std::size_t r = 0; r < grid.root_count(); ++r) roots.push_back(pack_tet(grid.root_tet(r)));
-    pending_count = roots.size();
-  }
-
-  tbb::enumerable_thread_specific<std::vector<uint64_t>> local_wanted;
-  std::vector<uint64_t> wanted;
-  std::vector<LatticePoint> added;
-  while (pending_count > 0) {
-    // 1. Evaluate the pending leaves (all below max_level) in parallel.
-    for (auto& w : local_wanted) w.clear();
-    for (const std::vector<PackedTet>& chunk : *pending) {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunk.size(), 256),
-                        [&](const tbb::blocked_range<std::size_t>& range) {
-                          auto& out = local_wanted.local();
-                          for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                            const PackedTet& t = chunk[i];
-                            const int k = 3 - t.level % 3;
-                            bool split = t.level < min_level;
-                            if (!split) {
-                              LatticePoint sum{0, 0, 0};
-                              for (const uint64_t key : t.v) {
-                                const LatticePoint p = bmt::unpack(key);
-                                for (std::size_t a = 0; a < 3; ++a) sum[a] += p[a];
-                              }
-                              const Vec3 centroid =
-                                  grid.origin + (0.25 * grid.unit) *
-                                                    Vec3{static_cast<double>(sum[0]),
-                                                         static_cast<double>(sum[1]),
-                                                         static_cast<double>(sum[2])};
-                              split = criterion(centroid,
-                                                mean_edge[static_cast<std::size_t>(t.level)]);
-                            }
-                            if (split) {
-                              out.push_back(bmt::pack(bmt::midpoint(
-                                  bmt::unpack(t.v[0]),
-                                  bmt::unpack(t.v[static_cast<std::size_t>(k)]))));
-                            }
-                          }
-                        });
+  // Whether a leaf (below max_level) is to be split.
+  const auto wants_split = [&](const BmtTet& t) {
+    if (t.level < min_level) return true;
+    LatticePoint sum{0, 0, 0};
+    for (const LatticePoint& p : t.v) {
+      for (std::size_t a = 0; a < 3; ++a) sum[a] += p[a];
     }
-    wanted.clear();
-    for (const auto& w : local_wanted) wanted.insert(wanted.end(), w.begin(), w.end());
-    std::sort(wanted.begin(), wanted.end());
-    wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+    const Vec3 centroid =
+        grid.origin + (0.25 * grid.unit) * Vec3{static_cast<double>(sum[0]),
+                                                static_cast<double>(sum[1]),
+                                                static_cast<double>(sum[2])};
+    return criterion(centroid, mean_edge[static_cast<std::size_t>(t.level)]);
+  };
 
-    // 2. Split the wanted diamonds, parents first, in sorted order (deterministic).
-    added.clear();
-    for (const uint64_t key : wanted) grid.split(bmt::unpack(key), &added);
-
-    // 3. The new leaves: children of the tets of every diamond split in this round.
-    for (auto& v : *next) v.clear();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, added.size(), 64),
+  // Each round evaluates the leaves made by the previous one (the root tets first), as soon
+  // as they are made: no list of pending leaves is stored. The tets of one diamond share
+  // their refinement midpoint: once one of them wants the split, the others of the same
+  // group are not evaluated (the criterion is pure and `wanted` is deduplicated, so the
+  // result is the same as evaluating every leaf, with fewer calls).
+  tbb::enumerable_thread_specific<std::vector<uint64_t>> local_wanted;
+  if (max_level > 0) {
+    const std::size_t cubes = grid.root_count() / 6;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cubes, 64),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-                        auto& out = next->local();
-                        // Room for every child (virtual until touched): no copies on growth.
-                        if (out.capacity() < 16 * added.size()) out.reserve(16 * added.size());
-                        std::array<BmtTet, 8> tets;
-                        for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                          const int n = bmt::diamond_tets(grid, added[i], tets);
-                          for (int j = 0; j < n; ++j) {
-                            BmtTet c[2];
-                            bmt::bisect(tets[static_cast<std::size_t>(j)], c[0], c[1]);
-                            for (const BmtTet& child : c) {
-                              if (child.level < max_level &&
-                                  !grid.is_split(child.refinement_midpoint())) {
-                                out.push_back(pack_tet(child));
-                              }
+                        auto& out = local_wanted.local();
+                        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+                          for (std::size_t j = 0; j < 6; ++j) {  // one diamond: the cube
+                            const BmtTet t = grid.root_tet(6 * c + j);
+                            if (wants_split(t)) {
+                              out.push_back(bmt::pack(t.refinement_midpoint()));
+                              break;
                             }
                           }
                         }
                       });
-    std::swap(pending, next);
-    pending_count = 0;
-    for (const auto& v : *pending) pending_count += v.size();
+  }
+
+  std::vector<uint64_t> wanted;
+  std::vector<LatticePoint> added;
+  for (;;) {
+    wanted.clear();
+    for (auto& w : local_wanted) {
+      wanted.insert(wanted.end(), w.begin(), w.end());
+      w.clear();
+    }
+    if (wanted.empty()) break;
+    std::sort(wanted.begin(), wanted.end());
+    wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+
+    // Split the wanted diamonds, parents first, in sorted order (deterministic).
+    added.clear();
+    for (const uint64_t key : wanted) grid.split(bmt::unpack(key), &added);
+
+    // The new leaves: children of the tets of every diamond split in this round, evaluated.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, added.size(), 64),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        auto& out = local_wanted.local();
+                        const std::vector<uint64_t>& table = grid.table();
+                        std::array<BmtTet, 8> tets;
+                        // Per distinct child midpoint: 0 open, 1 split or wanted (done).
+                        std::array<uint64_t, 16> seen_key{};
+                        std::array<bool, 16> done{};
+                        // And the last midpoints this range wanted (neighbouring diamonds
+                        // make tets of the same child diamonds).
+                        constexpr std::size_t kRecent = 32;
+                        std::array<uint64_t, kRecent> recent{};
+                        std::size_t recent_n = 0;
+                        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                          const int n = bmt::diamond_tets(grid, added[i], tets);
+                          std::size_t seen = 0;
+                          for (int j = 0; j < n; ++j) {
+                            BmtTet c[2];
+                            bmt::bisect(tets[static_cast<std::size_t>(j)], c[0], c[1]);
+                            if (c[0].level >= max_level) continue;
+                            for (const BmtTet& child : c) {
+                              const uint64_t key = bmt::pack(child.refinement_midpoint());
+                              std::size_t s = 0;
+                              while (s < seen && seen_key[s] != key) ++s;
+                              if (s == seen) {
+                                seen_key[s] = key;
+                                bool known = false;
+                                for (std::size_t r = 0; r < std::min(recent_n, kRecent); ++r) {
+                                  known = known || recent[r] == key;
+                                }
+                                done[s] = known || bmt::find_slot(table, key) != BmtGrid::npos;
+                                ++seen;
+                              }
+                              if (done[s]) continue;
+                              if (wants_split(child)) {
+                                out.push_back(key);
+                                recent[recent_n++ % kRecent] = key;
+                                done[s] = true;
+                              }
+                            }
+                          }
+                        }
+                      },
+                      tbb::simple_partitioner());  // fixed ranges: the same calls every run
   }
   return grid;
 }

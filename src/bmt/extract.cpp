@@ -1,6 +1,7 @@
-// Extraction of the BMT leaf mesh at a level: parallel depth-first descent of the root tets
-// through the split set (count, then fill), vertices numbered by lattice key.
+// Extraction of the BMT leaf mesh at a level: leaves counted per root from the split set, then
+// a parallel depth-first descent of each root into its range; vertices numbered by lattice key.
 #include <algorithm>
+#include <atomic>
 #include <string>
 
 #include <tbb/parallel_for.h>
@@ -94,7 +95,7 @@ void descend(const BmtGrid& grid, const Numbering* numbering, std::size_t root, 
     const Node node = stack.back();
     stack.pop_back();
     std::size_t slot = BmtGrid::npos;
-    if (node.tet.level < k) slot = grid.find_slot(bmt::pack(node.tet.refinement_midpoint()));
+    if (node.tet.level < k) slot = bmt::find_slot(grid.table(), bmt::pack(node.tet.refinement_midpoint()));
     if (slot == BmtGrid::npos) {
       emit(node);
       continue;
@@ -124,6 +125,45 @@ void descend(const BmtGrid& grid, const Numbering* numbering, std::size_t root, 
   }
 }
 
+// The leaf count of each root tet of the level-k mesh, from the split set alone: every tet
+// of a split diamond below level k is bisected once (one more leaf in its root), and the
+// root of a tet is the Kuhn tet of the level-0 cube that holds its centroid.
+std::vector<int64_t> leaves_per_root(const BmtGrid& grid, int k) {
+  std::vector<int64_t> count(grid.root_count(), 1);
+  const auto& table = grid.table();
+  const int64_t side4 = 4 * static_cast<int64_t>(grid.cube_side());
+  const auto nx = static_cast<int64_t>(grid.cells[0]);
+  const auto ny = static_cast<int64_t>(grid.cells[1]);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, table.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      std::array<BmtTet, 8> tets;
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        if (table[i] == 0) continue;
+                        const LatticePoint z = bmt::unpack(table[i]);
+                        if (bmt::classify(z, grid.lattice_shift).level >= k) continue;
+                        const int n = bmt::diamond_tets(grid, z, tets);
+                        for (int j = 0; j < n; ++j) {
+                          const BmtTet& t = tets[static_cast<std::size_t>(j)];
+                          int64_t cube[3];
+                          int64_t rel[3];
+                          for (std::size_t a = 0; a < 3; ++a) {
+                            const int64_t sum = int64_t{t.v[0][a]} + t.v[1][a] + t.v[2][a] + t.v[3][a];
+                            cube[a] = sum / side4;
+                            rel[a] = sum - cube[a] * side4;
+                          }
+                          // Permutation order of root_tet: rel[p0] > rel[p1] > rel[p2].
+                          const int perm = rel[0] > rel[1]
+                                               ? (rel[1] > rel[2] ? 0 : (rel[0] > rel[2] ? 1 : 4))
+                                               : (rel[0] > rel[2] ? 2 : (rel[1] > rel[2] ? 3 : 5));
+                          const auto root = static_cast<std::size_t>(
+                              6 * (cube[0] + nx * (cube[1] + ny * cube[2])) + perm);
+                          std::atomic_ref<int64_t>(count[root]).fetch_add(1, std::memory_order_relaxed);
+                        }
+                      }
+                    });
+  return count;
+}
+
 }  // namespace
 
 TetMesh extract_bmt_mesh(const BmtGrid& grid, int level) {
@@ -131,32 +171,28 @@ TetMesh extract_bmt_mesh(const BmtGrid& grid, int level) {
   const Numbering numbering = number_vertices(grid, k);
   const std::size_t roots = grid.root_count();
 
-  // One descent per root into its own buffer, then copied in root order (deterministic).
-  std::vector<std::vector<Tet>> root_tets(roots);
-  std::vector<std::vector<int32_t>> root_levels(roots);
-  tbb::parallel_for(std::size_t{0}, roots, [&](std::size_t r) {
-    auto& tets = root_tets[r];
-    auto& lv = root_levels[r];
-    descend<true>(grid, &numbering, r, k, [&](const Node& node) {
-      Tet t = node.index;
-      const int64_t o = bmt::orientation6(node.tet);
-      if (o < 0) std::swap(t[0], t[1]);
-      if (o == 0) throw MeshingFailed("bmt: degenerate leaf tet (a bug)");
-      tets.push_back(t);
-      lv.push_back(node.tet.level);
-    });
-  });
+  // Leaves counted per root first, then every root descends straight into its own range of
+  // the output (root order, deterministic; no per-root buffers, no copies).
+  const std::vector<int64_t> count = leaves_per_root(grid, k);
   std::vector<std::size_t> offset(roots + 1, 0);
-  for (std::size_t r = 0; r < roots; ++r) offset[r + 1] = offset[r] + root_tets[r].size();
+  for (std::size_t r = 0; r < roots; ++r) offset[r + 1] = offset[r] + static_cast<std::size_t>(count[r]);
   TetMesh mesh;
   const std::size_t n = offset[roots];
   mesh.tets.resize(n);
   std::vector<int32_t> levels(n);
   tbb::parallel_for(std::size_t{0}, roots, [&](std::size_t r) {
-    std::copy(root_tets[r].begin(), root_tets[r].end(), mesh.tets.begin() + static_cast<std::ptrdiff_t>(offset[r]));
-    std::copy(root_levels[r].begin(), root_levels[r].end(), levels.begin() + static_cast<std::ptrdiff_t>(offset[r]));
-    std::vector<Tet>().swap(root_tets[r]);
-    std::vector<int32_t>().swap(root_levels[r]);
+    std::size_t next = offset[r];
+    descend<true>(grid, &numbering, r, k, [&](const Node& node) {
+      if (next == offset[r + 1]) throw MeshingFailed("bmt: more leaves than counted (a bug)");
+      Tet t = node.index;
+      const int64_t o = bmt::orientation6(node.tet);
+      if (o < 0) std::swap(t[0], t[1]);
+      if (o == 0) throw MeshingFailed("bmt: degenerate leaf tet (a bug)");
+      mesh.tets[next] = t;
+      levels[next] = node.tet.level;
+      ++next;
+    });
+    if (next != offset[r + 1]) throw MeshingFailed("bmt: fewer leaves than counted (a bug)");
   });
   mesh.vertices.resize(numbering.keys.size());
   tbb::parallel_for(std::size_t{0}, numbering.keys.size(), [&](std::size_t i) {

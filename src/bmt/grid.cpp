@@ -10,16 +10,7 @@
 
 namespace tetpress {
 
-namespace {
-
-inline std::size_t hash_key(uint64_t key, std::size_t mask) {
-  key ^= key >> 31;
-  key *= 0x9E3779B97F4A7C15ull;
-  key ^= key >> 29;
-  return static_cast<std::size_t>(key) & mask;
-}
-
-}  // namespace
+using bmt::hash_key;
 
 LatticePoint BmtTet::refinement_midpoint() const {
   return bmt::midpoint(v[0], v[static_cast<std::size_t>(tag())]);
@@ -59,15 +50,7 @@ Vec3 BmtGrid::position(const LatticePoint& p) const {
 
 bool BmtGrid::in_domain(const LatticePoint& p) const { return bmt::in_domain(*this, p); }
 
-std::size_t BmtGrid::find_slot(uint64_t key) const {
-  if (table_.empty()) return npos;
-  const std::size_t mask = table_.size() - 1;
-  for (std::size_t i = hash_key(key, mask);; i = (i + 1) & mask) {
-    const uint64_t k = table_[i];
-    if (k == key) return i;
-    if (k == 0) return npos;
-  }
-}
+std::size_t BmtGrid::find_slot(uint64_t key) const { return bmt::find_slot(table_, key); }
 
 bool BmtGrid::is_split(const LatticePoint& midpoint) const {
   for (std::size_t a = 0; a < 3; ++a) {

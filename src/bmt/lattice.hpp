@@ -5,6 +5,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <vector>
 
 #include "tetpress/bmt.hpp"
 
@@ -21,6 +22,32 @@ inline LatticePoint unpack(uint64_t key) {
   return {static_cast<int32_t>(key & kKeyMask), static_cast<int32_t>((key >> kKeyBits) & kKeyMask),
           static_cast<int32_t>(key >> (2 * kKeyBits))};
 }
+// Slot of a key in the open-addressing table (size a power of two, 0 = empty), or npos.
+// Locality: the 64 points of a 4x4x4 lattice block share one run of 64 slots (the two low
+// bits of each coordinate, interleaved, pick the slot); a mixing hash scatters the blocks.
+inline std::size_t hash_key(uint64_t key, std::size_t mask) {
+  constexpr uint64_t kLow = 3 | (uint64_t{3} << kKeyBits) | (uint64_t{3} << (2 * kKeyBits));
+  const uint64_t x = key & 3;
+  const uint64_t y = (key >> kKeyBits) & 3;
+  const uint64_t z = (key >> (2 * kKeyBits)) & 3;
+  const uint64_t local = (x & 1) | ((y & 1) << 1) | ((z & 1) << 2) | ((x & 2) << 2) |
+                         ((y & 2) << 3) | ((z & 2) << 4);
+  uint64_t block = key & ~kLow;
+  block ^= block >> 31;
+  block *= 0x9E3779B97F4A7C15ull;
+  block ^= block >> 29;
+  return static_cast<std::size_t>((block << 6) | local) & mask;
+}
+inline std::size_t find_slot(const std::vector<uint64_t>& table, uint64_t key) {
+  if (table.empty()) return BmtGrid::npos;
+  const std::size_t mask = table.size() - 1;
+  for (std::size_t i = hash_key(key, mask);; i = (i + 1) & mask) {
+    const uint64_t k = table[i];
+    if (k == key) return i;
+    if (k == 0) return BmtGrid::npos;
+  }
+}
+
 inline LatticePoint midpoint(const LatticePoint& a, const LatticePoint& b) {
   return {(a[0] + b[0]) >> 1, (a[1] + b[1]) >> 1, (a[2] + b[2]) >> 1};
 }

@@ -367,6 +367,48 @@ TEST(Bmt, SameResultForOneAndTwoThreads) {
   EXPECT_GT(meshes[0].tets.size(), 1000u);
 }
 
+// build_bmt skips evaluating a leaf whose diamond is already wanted: it must still give the
+// split set of the plain rounds (evaluate every leaf below max level, split what is wanted).
+TEST(Bmt, SameSplitsAsEvaluatingEveryLeaf) {
+  const BmtParams params{0.0, 9, 2};
+  const auto criterion = sphere_criterion(Vec3{0.45, 0.55, 0.5}, 0.3);
+  std::size_t calls = 0;
+  const BmtCriterion counted = [&](const Vec3& p, double r) {
+    ++calls;
+    return criterion(p, r);
+  };
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const BmtGrid built = build_bmt(unit_box(), params, counted);
+  BmtGrid grid = build_bmt(unit_box(), BmtParams{0.0, 9, 0}, [](const Vec3&, double) { return false; });
+  ASSERT_EQ(grid.split_count(), 0u);
+  std::size_t evaluations = 0;  // each leaf once, as the plain rounds do (false stays false)
+  std::set<std::array<LatticePoint, 4>> evaluated;
+  for (;;) {
+    std::set<std::array<int32_t, 3>> wanted;
+    for_each_bmt_tet(grid, -1, [&](const BmtTet& t, bool is_leaf) {
+      if (!is_leaf || t.level >= params.max_level) return;
+      bool split = t.level < params.min_level;
+      if (!split) {
+        if (!evaluated.insert(t.v).second) return;
+        ++evaluations;
+        LatticePoint sum{0, 0, 0};
+        for (const LatticePoint& p : t.v) {
+          for (std::size_t a = 0; a < 3; ++a) sum[a] += p[a];
+        }
+        const Vec3 c = grid.origin + (0.25 * grid.unit) * Vec3{static_cast<double>(sum[0]), static_cast<double>(sum[1]), static_cast<double>(sum[2])};
+        split = criterion(c, bmt_mean_edge_length(grid.coarse_cell, t.level));
+      }
+      if (split) wanted.insert(t.refinement_midpoint());
+    });
+    if (wanted.empty()) break;
+    for (const auto& z : wanted) grid.split(z);
+  }
+  EXPECT_EQ(built.split_diamonds(), grid.split_diamonds());
+  EXPECT_EQ(built.refined_level(), grid.refined_level());
+  EXPECT_GT(grid.split_count(), 1000u);
+  EXPECT_LT(calls, evaluations);  // fewer criterion calls than leaves evaluated
+}
+
 TEST(Bmt, LevelsAreNested) {
   const BmtParams params{0.0, 9, 0};
   const BmtGrid grid = build_bmt(unit_box(), params, sphere_criterion(Vec3{0.5, 0.4, 0.5}, 0.3));
