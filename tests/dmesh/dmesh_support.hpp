@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "tetpress/dmesh.hpp"
+#include "tetpress/distance.hpp"
 #include "tetpress/geometry.hpp"
 
 namespace tetpress::dmesh_test {
@@ -37,27 +38,9 @@ inline double box_phi(const Vec3& p, const Box3& b) {
   return norm(outside) + std::min(std::max({q.x, q.y, q.z}), 0.0);
 }
 
-// Squared distance from p to triangle (a, b, c): closest point by Voronoi region (Ericson).
+// Squared distance from p to triangle (a, b, c): the library's exact closest-point query.
 inline double point_triangle_d2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return squared_norm(ap);
-  const Vec3 bp = p - b;
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return squared_norm(bp);
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return squared_norm(p - (a + (d1 / (d1 - d3)) * ab));
-  const Vec3 cp = p - c;
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return squared_norm(cp);
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return squared_norm(p - (a + (d2 / (d2 - d6)) * ac));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    return squared_norm(p - (b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b)));
-  }
-  const double denom = 1.0 / (va + vb + vc);
-  return squared_norm(p - (a + (vb * denom) * ab + (vc * denom) * ac));
+  return closest_point_on_triangle(p, a, b, c).squared_distance;
 }
 
 // A closed, outward triangle mesh and its exact signed distance: the magnitude from a uniform
