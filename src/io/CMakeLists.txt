@@ -4,5 +4,5 @@ tetpress_stage(io_surface
   DEPS tetpress_core)
 # Multi-region inputs (MSH 4.1, patch manifest, nested closed surfaces) and the input rule.
 tetpress_stage(io
-  SOURCES read_msh.cpp read_manifest.cpp combine_surfaces.cpp read_boundary_model.cpp
+  SOURCES canonical_model.cpp read_msh.cpp read_manifest.cpp combine_surfaces.cpp read_boundary_model.cpp
   DEPS tetpress_io_surface nlohmann_json::nlohmann_json)

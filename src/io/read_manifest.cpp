@@ -1,12 +1,9 @@
 // Patch-complex JSON manifest reader: one surface file per patch with its region pair,
-// merged into one model whose bit-identical vertices are shared across patches.
-#include <array>
+// merged into one canonical model whose vertices are shared across patches.
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <map>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <fmt/format.h>
@@ -23,27 +20,6 @@ namespace tetpress {
 namespace {
 
 using nlohmann::json;
-
-// Hash key of a position: its coordinates' bits, with -0.0 counted as +0.0.
-struct PositionKey {
-  std::array<uint64_t, 3> bits{};
-  friend bool operator==(const PositionKey&, const PositionKey&) = default;
-};
-struct PositionKeyHash {
-  std::size_t operator()(const PositionKey& k) const {
-    uint64_t h = 0x9e3779b97f4a7c15ULL;
-    for (const uint64_t b : k.bits) h = (h ^ b) * 0x100000001b3ULL + (h >> 29);
-    return static_cast<std::size_t>(h);
-  }
-};
-PositionKey key_of(const Vec3& p) {
-  PositionKey k;
-  for (int axis = 0; axis < 3; ++axis) {
-    const double c = p[axis] + 0.0;
-    std::memcpy(&k.bits[static_cast<std::size_t>(axis)], &c, sizeof(double));
-  }
-  return k;
-}
 
 std::string one_line(std::string text) {
   for (char& c : text) {
@@ -103,7 +79,6 @@ BoundaryModel read_patch_manifest(const std::filesystem::path& path) {
   BoundaryModel model;
   model.source = file;
   model.region_names[0] = "exterior";
-  std::unordered_map<PositionKey, int32_t, PositionKeyHash> vertex_of;
   const std::filesystem::path folder = path.parent_path();
   for (std::size_t i = 0; i < patches.size(); ++i) {
     const json& entry = patches[i];
@@ -133,23 +108,19 @@ BoundaryModel read_patch_manifest(const std::filesystem::path& path) {
             static_cast<std::size_t>(std::numeric_limits<int32_t>::max())) {
       throw InvalidInput(fmt::format("{}: too many vertices or triangles", file));
     }
-    std::vector<int32_t> local(mesh.vertices.size());
-    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-      const auto [it, inserted] =
-          vertex_of.emplace(key_of(mesh.vertices[v]), static_cast<int32_t>(model.vertices.size()));
-      if (inserted) model.vertices.push_back(mesh.vertices[v]);
-      local[v] = it->second;
-    }
+    // Vertices shared with other patches are joined by canonicalize_boundary_model below.
+    const auto offset = static_cast<int32_t>(model.vertices.size());
+    model.vertices.insert(model.vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
     const auto patch = static_cast<int32_t>(model.patches.size());
     model.patches.push_back(Patch{patch_file, pair});
     for (const Triangle& t : mesh.triangles) {
       Triangle merged{};
       for (std::size_t k = 0; k < 3; ++k) {
         const int32_t v = t[k];
-        if (v < 0 || static_cast<std::size_t>(v) >= local.size()) {
+        if (v < 0 || static_cast<std::size_t>(v) >= mesh.vertices.size()) {
           throw InvalidInput(fmt::format("{}: vertex index {} out of range", patch_path.string(), v));
         }
-        merged[k] = local[static_cast<std::size_t>(v)];
+        merged[k] = offset + v;
       }
       model.triangles.push_back(merged);
       model.triangle_regions.push_back(pair);
@@ -161,6 +132,7 @@ BoundaryModel read_patch_manifest(const std::filesystem::path& path) {
       model.region_names[r] = named != names.end() ? named->second : fmt::format("region {}", r);
     }
   }
+  canonicalize_boundary_model(model);
   return model;
 }
 

@@ -20,8 +20,11 @@
 
 // Region ids: a volume's region is its first physical tag when it has one, else its own tag.
 // The physical tag is the one that matters: in the shared nested_spheres.msh volume 2 is in
-// physical group 3 ("outer_shell"); the dimension-3 physical names are the region names. A surface whose two sides are the same region (two volumes of one physical group,
-// or a surface embedded in one volume) separates nothing: its triangles are dropped.
+// physical group 3 ("outer_shell"); the dimension-3 physical names are the region names.
+// A surface whose two sides are the same region (two volumes of one physical group, or a
+// surface embedded in one volume) separates nothing: its triangles are dropped.
+// The model is returned in canonical form (canonicalize_boundary_model): patches are not in
+// surface-tag order, their names ("surface 7") say which entity they came from.
 
 namespace tetpress::io {
 
@@ -506,20 +509,10 @@ struct MshParser {
       throw InvalidInput(fmt::format("{}: no triangles on surface entities", file));
   }
 
-  // Keeps the referenced nodes only (in node order) and names the regions in use.
+  // Takes the nodes (canonicalize_boundary_model drops the unreferenced ones) and names the
+  // regions in use.
   void finish() {
-    std::vector<int32_t> remap(nodes.size(), -1);
-    for (const Triangle& t : model.triangles) {
-      for (const int32_t v : t) remap[static_cast<std::size_t>(v)] = 0;
-    }
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      if (remap[i] < 0) continue;
-      remap[i] = static_cast<int32_t>(model.vertices.size());
-      model.vertices.push_back(nodes[i]);
-    }
-    for (Triangle& t : model.triangles) {
-      for (int32_t& v : t) v = remap[static_cast<std::size_t>(v)];
-    }
+    model.vertices = std::move(nodes);
     model.region_names[0] = "exterior";
     for (const Patch& p : model.patches) {
       for (const int32_t r : {p.regions.from, p.regions.to}) {
@@ -542,6 +535,7 @@ BoundaryModel read_msh_surfaces(const std::filesystem::path& path) {
   io::MshParser parser(bytes, path.string());
   parser.parse();
   parser.finish();
+  canonicalize_boundary_model(parser.model);
   return std::move(parser.model);
 }
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -193,6 +195,54 @@ struct RegionFacts {
   std::size_t triangles = 0;
   double volume = 0.0;
 };
+
+// Index of the patch named `name`, -1 when none (the readers order patches canonically,
+// not as the file lists them).
+inline int32_t patch_named(const BoundaryModel& m, const std::string& name) {
+  for (std::size_t p = 0; p < m.patches.size(); ++p) {
+    if (m.patches[p].name == name) return static_cast<int32_t>(p);
+  }
+  return -1;
+}
+
+// The region pair of the patch named `name` ({-1, -1} and a test failure when none).
+inline RegionPair regions_of_patch(const BoundaryModel& m, const std::string& name) {
+  const int32_t p = patch_named(m, name);
+  if (p < 0) {
+    ADD_FAILURE() << "no patch named " << name;
+    return RegionPair{-1, -1};
+  }
+  return m.patches[static_cast<std::size_t>(p)].regions;
+}
+
+// A triangle by its corner positions, rotated (orientation kept) to start at the
+// lexicographically smallest corner.
+using PositionTriangle = std::array<std::array<double, 3>, 3>;
+
+inline PositionTriangle position_triangle(const std::array<Vec3, 3>& corners) {
+  PositionTriangle t{};
+  for (std::size_t k = 0; k < 3; ++k) t[k] = {corners[k].x, corners[k].y, corners[k].z};
+  std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  return t;
+}
+
+// The triangles of patch `p` (all triangles when p < 0) as sorted position triangles.
+inline std::vector<PositionTriangle> patch_triangles(const BoundaryModel& m, int32_t p) {
+  std::vector<PositionTriangle> out;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    if (p >= 0 && m.triangle_patch[t] != p) continue;
+    std::array<Vec3, 3> corners;
+    for (std::size_t k = 0; k < 3; ++k) corners[k] = m.vertices[static_cast<std::size_t>(m.triangles[t][k])];
+    out.push_back(position_triangle(corners));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+inline bool has_triangle(const BoundaryModel& m, int32_t p, const std::array<Vec3, 3>& corners) {
+  const auto all = patch_triangles(m, p);
+  return std::binary_search(all.begin(), all.end(), position_triangle(corners));
+}
 
 inline std::map<int32_t, RegionFacts> region_facts(const BoundaryModel& m) {
   std::map<int32_t, RegionFacts> facts;

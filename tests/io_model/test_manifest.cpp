@@ -56,16 +56,21 @@ TEST(Manifest, TwoTetrahedra) {
   EXPECT_EQ(m.vertices.size(), 5u);  // shared vertices merged
   ASSERT_EQ(m.triangles.size(), 7u);
   ASSERT_EQ(m.patches.size(), 3u);
-  EXPECT_EQ(m.patches[0].name, "up.off");
-  EXPECT_EQ(m.patches[2].name, "sub/low.off");
-  EXPECT_EQ(m.patches[1].regions, (RegionPair{2, 1}));
-  EXPECT_EQ(m.patches[2].regions, (RegionPair{0, 2}));
-  EXPECT_EQ(m.triangle_regions[3], (RegionPair{2, 1}));
-  EXPECT_EQ(m.triangle_patch[6], 2);
+  EXPECT_EQ(test::regions_of_patch(m, "up.off"), (RegionPair{1, 0}));
+  EXPECT_EQ(test::regions_of_patch(m, "shared.off"), (RegionPair{2, 1}));
+  EXPECT_EQ(test::regions_of_patch(m, "sub/low.off"), (RegionPair{0, 2}));
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    EXPECT_EQ(m.triangle_regions[t], m.patches[static_cast<std::size_t>(m.triangle_patch[t])].regions) << t;
+  }
   const std::map<int32_t, std::string> names{{0, "exterior"}, {1, "upper"}, {2, "lower"}};
   EXPECT_EQ(m.region_names, names);
-  // The shared face uses the same vertices as the patches around it.
-  EXPECT_EQ(m.triangles[3], (Triangle{0, 1, 2}));
+  // The shared face uses the same vertices as the patches around it: 5 vertices in all, and
+  // its triangle as written (orientation kept).
+  const int32_t shared = test::patch_named(m, "shared.off");
+  ASSERT_GE(shared, 0);
+  EXPECT_TRUE(test::has_triangle(m, shared, {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 1, 0}}));
+  EXPECT_TRUE(test::has_triangle(m, test::patch_named(m, "sub/low.off"),
+                                 {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 0, -1}}));
   const auto facts = test::region_facts(m);
   EXPECT_NEAR(facts.at(1).volume, 1.0 / 6.0, 1e-15);
   EXPECT_NEAR(facts.at(2).volume, 1.0 / 6.0, 1e-15);

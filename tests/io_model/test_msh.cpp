@@ -164,37 +164,33 @@ void check_two_cubes(const BoundaryModel& m) {
   ASSERT_EQ(m.triangle_patch.size(), 22u);
   EXPECT_EQ(m.vertices.size(), 12u);
   ASSERT_EQ(m.patches.size(), 3u);
-  EXPECT_EQ(m.patches[0].name, "surface 1");
-  EXPECT_EQ(m.patches[0].regions, (RegionPair{2, 5}));
-  EXPECT_EQ(m.patches[1].name, "surface 2");
-  EXPECT_EQ(m.patches[1].regions, (RegionPair{5, 0}));
-  EXPECT_EQ(m.patches[2].name, "surface 3");
-  EXPECT_EQ(m.patches[2].regions, (RegionPair{0, 2}));
+  const int32_t s1 = test::patch_named(m, "surface 1");
+  const int32_t s2 = test::patch_named(m, "surface 2");
+  const int32_t s3 = test::patch_named(m, "surface 3");
+  ASSERT_GE(s1, 0);
+  ASSERT_GE(s2, 0);
+  ASSERT_GE(s3, 0);
+  EXPECT_EQ(m.patches[static_cast<std::size_t>(s1)].regions, (RegionPair{2, 5}));
+  EXPECT_EQ(m.patches[static_cast<std::size_t>(s2)].regions, (RegionPair{5, 0}));
+  EXPECT_EQ(m.patches[static_cast<std::size_t>(s3)].regions, (RegionPair{0, 2}));
   const std::map<int32_t, std::string> names{{0, "exterior"}, {2, "region 2"}, {5, "upper"}};
   EXPECT_EQ(m.region_names, names);
+  std::map<int32_t, std::size_t> per_patch;
   for (std::size_t t = 0; t < 22; ++t) {
-    const int32_t expected_patch = t < 2 ? 0 : (t < 12 ? 1 : 2);
-    EXPECT_EQ(m.triangle_patch[t], expected_patch) << t;
-    EXPECT_EQ(m.triangle_regions[t], m.patches[static_cast<std::size_t>(expected_patch)].regions) << t;
+    ++per_patch[m.triangle_patch[t]];
+    EXPECT_EQ(m.triangle_regions[t], m.patches[static_cast<std::size_t>(m.triangle_patch[t])].regions) << t;
   }
-  auto position = [&](std::size_t t, int k) {
-    return m.vertices[static_cast<std::size_t>(m.triangles[t][static_cast<std::size_t>(k)])];
-  };
-  // The shared face as written; the first quad split along its 0-2 diagonal.
-  EXPECT_EQ(position(0, 0), (Vec3{0, 0, 0}));
-  EXPECT_EQ(position(0, 1), (Vec3{1, 0, 0}));
-  EXPECT_EQ(position(0, 2), (Vec3{1, 1, 0}));
-  EXPECT_EQ(position(2, 0), (Vec3{0, 0, 1}));
-  EXPECT_EQ(position(2, 1), (Vec3{1, 0, 1}));
-  EXPECT_EQ(position(2, 2), (Vec3{1, 1, 1}));
-  EXPECT_EQ(position(3, 0), (Vec3{0, 0, 1}));
-  EXPECT_EQ(position(3, 1), (Vec3{1, 1, 1}));
-  EXPECT_EQ(position(3, 2), (Vec3{0, 1, 1}));
-  EXPECT_EQ(position(12, 0), (Vec3{1, 0, -1}));
-  EXPECT_EQ(position(12, 1), (Vec3{1, 1, -1}));
-  EXPECT_EQ(position(12, 2), (Vec3{0, 1, -1}));
-  // Parametric block: only x y z are kept.
-  EXPECT_EQ(position(0, 2), (Vec3{1, 1, 0}));
+  EXPECT_EQ(per_patch[s1], 2u);
+  EXPECT_EQ(per_patch[s2], 10u);
+  EXPECT_EQ(per_patch[s3], 10u);
+  // The shared face as written (elements 10, 11); quad 20 split along its 0-2 diagonal;
+  // element 30 of the parametric block (only x y z are kept).
+  EXPECT_TRUE(test::has_triangle(m, s1, {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{1, 1, 0}}));
+  EXPECT_TRUE(test::has_triangle(m, s1, {Vec3{0, 0, 0}, Vec3{1, 1, 0}, Vec3{0, 1, 0}}));
+  EXPECT_TRUE(test::has_triangle(m, s2, {Vec3{0, 0, 1}, Vec3{1, 0, 1}, Vec3{1, 1, 1}}));
+  EXPECT_TRUE(test::has_triangle(m, s2, {Vec3{0, 0, 1}, Vec3{1, 1, 1}, Vec3{0, 1, 1}}));
+  EXPECT_TRUE(test::has_triangle(m, s3, {Vec3{1, 0, -1}, Vec3{1, 1, -1}, Vec3{0, 1, -1}}));
+  EXPECT_FALSE(test::has_triangle(m, s1, {Vec3{0, 0, 0}, Vec3{1, 1, 0}, Vec3{1, 0, 0}}));  // flipped
   const auto facts = test::region_facts(m);
   ASSERT_EQ(facts.size(), 3u);
   EXPECT_EQ(facts.at(5).triangles, 12u);
@@ -237,8 +233,8 @@ TEST(MshReader, PhysicalTagIsTheRegion) {
   std::string text = replaced(kTwoCubes, "2 0 0 -1 1 1 0 0 2 1 -3", "2 0 0 -1 1 1 0 1 7 2 1 -3");
   text = replaced(text, "2\n3 5 \"upper\"", "3\n3 7 \"lower part\"\n3 5 \"upper\"");
   const BoundaryModel m = read_text(dir, "cubes.msh", text);
-  EXPECT_EQ(m.patches[0].regions, (RegionPair{7, 5}));
-  EXPECT_EQ(m.patches[2].regions, (RegionPair{0, 7}));
+  EXPECT_EQ(test::regions_of_patch(m, "surface 1"), (RegionPair{7, 5}));
+  EXPECT_EQ(test::regions_of_patch(m, "surface 3"), (RegionPair{0, 7}));
   EXPECT_EQ(m.region_names.at(7), "lower part");
 }
 
@@ -249,8 +245,9 @@ TEST(MshReader, SurfaceInsideOneRegionIsDropped) {
   const BoundaryModel m = read_text(dir, "cubes.msh", text);
   EXPECT_EQ(m.triangles.size(), 20u);
   ASSERT_EQ(m.patches.size(), 2u);
-  EXPECT_EQ(m.patches[0].regions, (RegionPair{5, 0}));
-  EXPECT_EQ(m.patches[1].regions, (RegionPair{0, 5}));
+  EXPECT_EQ(test::patch_named(m, "surface 1"), -1);
+  EXPECT_EQ(test::regions_of_patch(m, "surface 2"), (RegionPair{5, 0}));
+  EXPECT_EQ(test::regions_of_patch(m, "surface 3"), (RegionPair{0, 5}));
   EXPECT_NEAR(test::region_facts(m).at(5).volume, 2.0, 1e-12);
 }
 

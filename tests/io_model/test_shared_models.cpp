@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <string>
 #include <tuple>
 #include <unordered_map>
@@ -161,7 +162,12 @@ TEST_P(SharedModelTest, MshMatchesReadme) {
   const BoundaryModel model = read_msh_surfaces(path);
   check_facts(expected(), model);
   EXPECT_EQ(model.source, path.string());
-  EXPECT_EQ(model.patches.front().name, "surface 1");
+  // One patch per Gmsh surface entity 1..N (in the canonical order, not by tag).
+  std::set<std::string> names;
+  std::set<std::string> expected_names;
+  for (const Patch& p : model.patches) names.insert(p.name);
+  for (std::size_t s = 1; s <= expected().patches; ++s) expected_names.insert("surface " + std::to_string(s));
+  EXPECT_EQ(names, expected_names);
 }
 
 TEST_P(SharedModelTest, ManifestMatchesReadme) {
