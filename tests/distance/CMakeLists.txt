@@ -2,3 +2,4 @@
 tetpress_test(distance SOURCES test_distance.cpp test_models_regression.cpp test_models.cpp
                       test_feature_size.cpp
               DEPS tetpress_distance nlohmann_json::nlohmann_json TBB::tbb)
+tetpress_test(junction_curves SOURCES test_junction_curves.cpp DEPS tetpress_distance tetpress_io)
