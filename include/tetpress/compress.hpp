@@ -16,11 +16,16 @@
 // Masses (dimensionless): tet mass = (level + 1) / (max_level + 1) (level 0 kept positive);
 // particle mass = mean of incident tet masses; no "level" data: every mass is 1.
 //
+// Labels: mesh.tet_region (>= 1; empty = one label). The surface faces are the faces with
+// one tet (label pair (0, label)) and the faces between tets of labels a < b, oriented out of
+// the tet labelled b (for one label: the mesh boundary with outward normals).
 // Marked vertices move at constant speed `speed * l_i` (l_i = mean initial length of the
-// incident edges) along the mean (area weighted) outward normal n of their incident mesh
-// boundary faces (faces with one tet), oriented toward the surface: -n when outside the
-// model (signed distance > 0), +n when inside; recomputed every step. A marked vertex with
-// no boundary face (or a null normal) heads for its closest surface point instead. Only the
+// incident edges) along the mean (area weighted) normal n of their incident surface faces,
+// when these all have the same label pair (a, b), oriented toward the target: -n when the
+// signed distance is > 0 (the vertex lies on the a side of its target surface: outside the
+// model for a hull vertex), +n when inside; recomputed every step. A marked vertex with no
+// surface face, surface faces of several label pairs (a junction) or a null normal heads
+// for its closest target point instead, and arrives when that point is within one step. Only the
 // force component perpendicular to that direction acts on them (it integrates a sideways
 // velocity). When the trial position crosses the surface (sign change of the signed
 // distance) or comes within arrival_tolerance * l_i, the vertex is placed exactly on
@@ -65,9 +70,13 @@ namespace tetpress {
 struct BoundaryTarget {
   Vec3 closest;
   double signed_distance = 0.0;  // model units; negative inside the model
+  // The target is a curve or point (a junction): the vertex heads straight for `closest`
+  // (the sign of signed_distance is then ignored).
+  bool point_target = false;
 };
-// Must be thread-safe (called concurrently).
-using BoundaryQueryFn = std::function<BoundaryTarget(const Vec3&)>;
+// The target surface of mesh vertex `vertex` (a marked vertex) seen from position p: the
+// closest point and the signed distance. Must be thread-safe (called concurrently).
+using BoundaryQueryFn = std::function<BoundaryTarget(int32_t vertex, const Vec3& p)>;
 
 enum class CompressIntegrator {
   explicit_euler,       // the paper's update of the 6n state: x += dt v(t), v += dt a(t)

@@ -37,9 +37,10 @@
 
 namespace tetpress {
 
-// The closest point of the boundary a surface vertex must stay on. Called concurrently: must
-// be thread-safe and deterministic.
-using ProjectionFn = std::function<Vec3(const Vec3&)>;
+// The closest point to p of the surface that mesh vertex `vertex` must stay on (or, for a
+// pending vertex, reach); for a surface edge check, the surface of the moving vertex. Called
+// concurrently: must be thread-safe and deterministic.
+using ProjectionFn = std::function<Vec3(int32_t vertex, const Vec3& p)>;
 
 struct FinishParams {
   int max_passes = 8;                   // relocation passes (each: pending placement + relocation)

@@ -212,6 +212,7 @@ struct MarkedState {
   std::vector<int32_t> halt_count;  // consecutive halted steps
   std::vector<Vec3> dir;            // unit direction of this step
   std::vector<uint8_t> no_normal;   // no boundary face / null normal: head for `closest`
+  std::vector<uint8_t> point_target;  // the last query said: head for `closest`
   // This step's query at the trial position.
   std::vector<uint8_t> queried;
   std::vector<double> pending_dist;
@@ -259,7 +260,14 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
     }
   }
 
-  const MeshTopology topo = build_topology(n, mesh.tets);
+  if (!mesh.tet_region.empty()) {
+    if (mesh.tet_region.size() != nt)
+      throw InvalidInput(fmt::format("compress: tet_region has {} entries for {} tets", mesh.tet_region.size(), nt));
+    for (std::size_t t = 0; t < nt; ++t)
+      if (mesh.tet_region[t] < 1)
+        throw InvalidInput(fmt::format("compress: tet {} has label {} (labels start at 1)", t, mesh.tet_region[t]));
+  }
+  const MeshTopology topo = build_topology(n, mesh.tets, mesh.tet_region);
   const auto& tets = mesh.tets;
   const auto& vt_csr = topo.vertex_tets;
   const auto& ve_csr = topo.vertex_edges;
@@ -328,15 +336,17 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
   ms.halt_count.assign(nm, 0);
   ms.dir.assign(nm, Vec3{});
   ms.no_normal.assign(nm, 0);
+  ms.point_target.assign(nm, 0);
   ms.queried.assign(nm, 0);
   ms.pending_dist.assign(nm, 0.0);
   ms.pending_closest.assign(nm, Vec3{});
   parallel_each(nm, [&](std::size_t m) {
     const auto i = static_cast<std::size_t>(ms.vertex[m]);
-    const BoundaryTarget b = boundary(x[i]);
+    const BoundaryTarget b = boundary(static_cast<int32_t>(i), x[i]);
     ms.side[m] = b.signed_distance > 0.0 ? 1 : -1;
     ms.abs_dist[m] = std::abs(b.signed_distance);
     ms.closest[m] = b.closest;
+    ms.point_target[m] = b.point_target ? 1 : 0;
   });
 
   const double ks = params.ks, kd = params.kd, dt = params.dt;
@@ -434,13 +444,17 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
       const auto i = static_cast<std::size_t>(ms.vertex[m]);
       if (arrived[i]) return;
       Vec3 sum{};
+      bool one_pair = true;  // a vertex on surfaces of several label pairs heads for `closest`
       for (int64_t s = vb_csr.begin(i); s < vb_csr.end(i); ++s) {
-        const auto& f =
-            topo.boundary_faces[static_cast<std::size_t>(vb_csr.item[static_cast<std::size_t>(s)])];
+        const auto face = static_cast<std::size_t>(vb_csr.item[static_cast<std::size_t>(s)]);
+        const auto& f = topo.boundary_faces[face];
+        one_pair = one_pair && topo.boundary_face_labels[face] ==
+                                   topo.boundary_face_labels[static_cast<std::size_t>(
+                                       vb_csr.item[static_cast<std::size_t>(vb_csr.begin(i))])];
         sum += triangle_area_vector(x[static_cast<std::size_t>(f[0])], x[static_cast<std::size_t>(f[1])],
                                     x[static_cast<std::size_t>(f[2])]);
       }
-      const double len = norm(sum);
+      const double len = one_pair && !ms.point_target[m] ? norm(sum) : 0.0;
       if (len > 0.0) {
         ms.no_normal[m] = 0;
         ms.dir[m] = (ms.side[m] > 0 ? -1.0 / len : 1.0 / len) * sum;
@@ -506,11 +520,14 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
       const double tol = params.arrival_tolerance * ell[i];
       const double travel = ms.travel[m] + norm(xt[i] - x[i]);
       if (!ms.no_normal[m] && ms.abs_dist[m] - travel > tol) return;
-      const BoundaryTarget b = boundary(xt[i]);
+      const BoundaryTarget b = boundary(static_cast<int32_t>(i), xt[i]);
       ms.queried[m] = 1;
       ms.pending_dist[m] = b.signed_distance;
       ms.pending_closest[m] = b.closest;
-      if (b.signed_distance * ms.side[m] <= 0.0 || std::abs(b.signed_distance) <= tol) {
+      ms.point_target[m] = b.point_target ? 1 : 0;
+      // Heading straight for `closest`, a vertex that would reach it this step arrives.
+      const bool reaches = ms.no_normal[m] && norm(ms.closest[m] - x[i]) <= params.speed * ell[i] * dt + tol;
+      if (reaches || b.signed_distance * ms.side[m] <= 0.0 || std::abs(b.signed_distance) <= tol) {
         arriving[i] = 1;
         xt[i] = b.closest;
         moving[i] = xt[i] == x[i] ? 0 : 1;
@@ -633,7 +650,7 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
   std::vector<double> left(nm, 0.0);
   parallel_each(nm, [&](std::size_t m) {
     const auto i = static_cast<std::size_t>(ms.vertex[m]);
-    if (!arrived[i]) left[m] = std::abs(boundary(x[i]).signed_distance);
+    if (!arrived[i]) left[m] = std::abs(boundary(static_cast<int32_t>(i), x[i]).signed_distance);
   });
   double sum_left = 0.0;
   for (std::size_t m = 0; m < nm; ++m) {

@@ -50,7 +50,8 @@ bool tet_has(const Tet& t, int32_t v) {
 
 }  // namespace
 
-MeshTopology build_topology(std::size_t n, const std::vector<Tet>& tets) {
+MeshTopology build_topology(std::size_t n, const std::vector<Tet>& tets, const std::vector<int32_t>& labels) {
+  const auto label_of = [&](std::size_t t) { return labels.empty() ? 1 : labels[t]; };
   MeshTopology topo;
   topo.vertex_tets = vertex_tet_csr(n, tets);
   const Csr& vt = topo.vertex_tets;
@@ -95,9 +96,10 @@ MeshTopology build_topology(std::size_t n, const std::vector<Tet>& tets) {
     }
   }
 
-  // Boundary faces: a face is shared iff another tet of the star of its first vertex holds
-  // its other two vertices (conforming mesh: at most one such tet).
-  std::vector<uint8_t> is_boundary(tets.size() * 4, 0);
+  // Surface faces: a face is shared iff another tet of the star of its first vertex holds
+  // its other two vertices (conforming mesh: at most one such tet). Stored: the label on the
+  // other side (0 = none) when it is a surface face seen from this tet, else -1.
+  std::vector<int32_t> other_label(tets.size() * 4, -1);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size(), kGrain), [&](const auto& r) {
     for (std::size_t t = r.begin(); t < r.end(); ++t) {
       for (int k = 0; k < 4; ++k) {
@@ -108,21 +110,24 @@ MeshTopology build_topology(std::size_t n, const std::vector<Tet>& tets) {
           const auto c = static_cast<std::size_t>(f[static_cast<std::size_t>(m)]);
           if (vt.end(c) - vt.begin(c) < vt.end(a) - vt.begin(a)) a = c;
         }
-        bool shared = false;
-        for (int64_t s = vt.begin(a); s < vt.end(a) && !shared; ++s) {
+        int32_t across = 0;
+        for (int64_t s = vt.begin(a); s < vt.end(a) && across == 0; ++s) {
           const auto t2 = static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)] / 4);
           if (t2 == t) continue;
           const Tet& other = tets[t2];
-          shared = tet_has(other, f[0]) && tet_has(other, f[1]) && tet_has(other, f[2]);
+          if (tet_has(other, f[0]) && tet_has(other, f[1]) && tet_has(other, f[2])) across = label_of(t2);
         }
-        is_boundary[t * 4 + static_cast<std::size_t>(k)] = shared ? 0 : 1;
+        const int32_t mine = label_of(t);
+        other_label[t * 4 + static_cast<std::size_t>(k)] = (across == 0 || across < mine) ? across : -1;
       }
     }
   });
   for (std::size_t t = 0; t < tets.size(); ++t) {
     for (int k = 0; k < 4; ++k) {
-      if (is_boundary[t * 4 + static_cast<std::size_t>(k)])
-        topo.boundary_faces.push_back(outward_face(tets[t], k));
+      const int32_t across = other_label[t * 4 + static_cast<std::size_t>(k)];
+      if (across < 0) continue;
+      topo.boundary_faces.push_back(outward_face(tets[t], k));
+      topo.boundary_face_labels.push_back({across, label_of(t)});
     }
   }
   Csr& vb = topo.vertex_boundary_faces;

@@ -1,5 +1,5 @@
 // Adjacency of a tet mesh as CSR arrays for the compression stage: vertex->tets, the edge
-// list with vertex->edges, and the boundary faces (one tet) with vertex->boundary faces.
+// list with vertex->edges, and the surface faces (hull or between labels) with vertex->faces.
 #pragma once
 
 #include <array>
@@ -21,12 +21,18 @@ struct MeshTopology {
   Csr vertex_tets;  // item = tet * 4 + local index, per vertex in increasing tet order
   std::vector<std::array<int32_t, 2>> edges;  // (a, b), a < b, sorted
   Csr vertex_edges;  // item = edge * 2 + (0 if the vertex is edges[e][0], 1 otherwise)
-  std::vector<std::array<int32_t, 3>> boundary_faces;  // outward orientation, sorted by (tet, k)
-  Csr vertex_boundary_faces;                           // item = boundary face index
+  // Surface faces: every face with one tet (label pair {0, its label}) and every face between
+  // tets of different labels a < b (once, from the tet labelled b), oriented out of the tet
+  // with the larger label; sorted by (tet, k).
+  std::vector<std::array<int32_t, 3>> boundary_faces;
+  std::vector<std::array<int32_t, 2>> boundary_face_labels;  // per surface face: (a, b), a < b
+  Csr vertex_boundary_faces;                                  // item = surface face index
 };
 
-// tets must index vertices in [0, vertex_count).
-MeshTopology build_topology(std::size_t vertex_count, const std::vector<Tet>& tets);
+// tets must index vertices in [0, vertex_count); labels: one per tet (all >= 1), or empty
+// (every tet labelled 1).
+MeshTopology build_topology(std::size_t vertex_count, const std::vector<Tet>& tets,
+                            const std::vector<int32_t>& labels = {});
 
 // The face of a positive tet opposite local vertex k, oriented outward.
 inline std::array<int32_t, 3> outward_face(const Tet& t, int k) {

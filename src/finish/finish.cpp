@@ -207,12 +207,12 @@ class Finisher {
     }
   }
 
-  double surface_gap(const Vec3& p) const { return norm(project_(p) - p); }
+  double surface_gap(int32_t v, const Vec3& p) const { return norm(project_(v, p) - p); }
 
   // Pending placement of v; returns 2 when placed on the surface, 1 when moved part way.
   int place_pending(int32_t v, double floor) {
     const Vec3 x = mesh_.vertices[static_cast<std::size_t>(v)];
-    const Vec3 target = project_(x);
+    const Vec3 target = project_(v, x);
     if (target == x) return 2;
     const double q0 = local_quality(v, x);
     const double threshold = std::min(q0, floor);
@@ -240,28 +240,28 @@ class Finisher {
     neighbours(v, nbrs);
 
     double pending_gap = 0.0;
-    if (k == Kind::pending) pending_gap = surface_gap(x);
+    if (k == Kind::pending) pending_gap = surface_gap(v, x);
     auto update_edge_gaps = [&](const Vec3& at) {
       edge_gap.assign(nbrs.size(), 0.0);
       for (std::size_t i = 0; i < nbrs.size(); ++i)
         if (kind[static_cast<std::size_t>(nbrs[i])] == Kind::surface)
-          edge_gap[i] = surface_gap(0.5 * (at + xs[static_cast<std::size_t>(nbrs[i])]));
+          edge_gap[i] = surface_gap(v, 0.5 * (at + xs[static_cast<std::size_t>(nbrs[i])]));
     };
     if (k == Kind::surface) update_edge_gaps(x);
 
     // The candidate y (already on the surface for a surface vertex) and its quality, or kInvalid.
     auto evaluate = [&](const Vec3& raw, Vec3& y) -> double {
-      y = k == Kind::surface ? project_(raw) : raw;
+      y = k == Kind::surface ? project_(v, raw) : raw;
       if (!is_finite(y) || y == x) return kInvalid;
       const double q = local_quality_above(v, y, qx);
       if (q <= qx) return q == kInvalid ? kInvalid : q;
-      if (k == Kind::pending && surface_gap(y) > pending_gap) return kInvalid;
+      if (k == Kind::pending && surface_gap(v, y) > pending_gap) return kInvalid;
       if (k == Kind::surface) {
         for (std::size_t i = 0; i < nbrs.size(); ++i) {
           if (kind[static_cast<std::size_t>(nbrs[i])] != Kind::surface) continue;
           const Vec3& w = xs[static_cast<std::size_t>(nbrs[i])];
           const double allowed = std::max(edge_gap[i], params_.feature_tolerance * norm(y - w));
-          if (surface_gap(0.5 * (y + w)) > allowed) return kInvalid;
+          if (surface_gap(v, 0.5 * (y + w)) > allowed) return kInvalid;
         }
       }
       return q;
@@ -273,7 +273,7 @@ class Finisher {
       qx = q;
       mesh_.vertices[static_cast<std::size_t>(v)] = y;
       ++moves;
-      if (k == Kind::pending) pending_gap = surface_gap(x);
+      if (k == Kind::pending) pending_gap = surface_gap(v, x);
       if (k == Kind::surface) update_edge_gaps(x);
     };
 
@@ -503,7 +503,7 @@ FinishResult finish_mesh(TetMesh& mesh, const std::vector<uint8_t>& on_surface,
   std::vector<double> gap(n, 0.0);
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t v) {
     const Kind k = finisher.kind[v];
-    if (k == Kind::surface || k == Kind::pending) gap[v] = finisher.surface_gap(mesh.vertices[v]);
+    if (k == Kind::surface || k == Kind::pending) gap[v] = finisher.surface_gap(static_cast<int32_t>(v), mesh.vertices[v]);
   });
   for (std::size_t v = 0; v < n; ++v) {
     const Kind k = finisher.kind[v];

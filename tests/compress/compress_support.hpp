@@ -52,6 +52,12 @@ inline BoundaryTarget torus_target(const Vec3& p, const Vec3& c, double big, dou
 }
 
 // The d-mesh of a graded grid by the 25% enveloped rule, compacted.
+// A target surface that does not depend on the vertex, and its per-vertex query form.
+using ShapeFn = std::function<BoundaryTarget(const Vec3&)>;
+inline BoundaryQueryFn per_vertex(ShapeFn shape) {
+  return [shape = std::move(shape)](int32_t, const Vec3& p) { return shape(p); };
+}
+
 struct DMeshCase {
   TetMesh mesh;
   std::vector<uint8_t> marked;
@@ -59,7 +65,7 @@ struct DMeshCase {
   double finest_edge = 0.0;  // mean edge length at max_level
 };
 
-inline DMeshCase make_case(const BoundaryQueryFn& shape, double coarse_cell, int max_level,
+inline DMeshCase make_case(const ShapeFn& shape, double coarse_cell, int max_level,
                            int min_level = 0) {
   Box3 unit;
   unit.extend(Vec3{0, 0, 0});

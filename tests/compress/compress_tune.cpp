@@ -22,9 +22,9 @@ struct Setting {
   CompressParams params;
 };
 
-void run(const compress_test::DMeshCase& c, const BoundaryQueryFn& shape, const Setting& s) {
+void run(const compress_test::DMeshCase& c, const compress_test::ShapeFn& shape, const Setting& s) {
   const auto t0 = std::chrono::steady_clock::now();
-  const CompressResult r = compress_to_boundary(c.mesh, c.marked, c.max_level, shape, s.params);
+  const CompressResult r = compress_to_boundary(c.mesh, c.marked, c.max_level, compress_test::per_vertex(shape), s.params);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.history.empty()) {
     const auto& last = r.history.back();
@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   Box3 box;
   box.extend(Vec3{0.21, 0.27, 0.3});
   box.extend(Vec3{0.78, 0.74, 0.71});
-  BoundaryQueryFn shape;
+  compress_test::ShapeFn shape;
   if (shape_name == "box") {
     shape = [&](const Vec3& p) { return compress_test::box_target(p, box); };
   } else if (shape_name == "torus") {

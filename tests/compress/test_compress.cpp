@@ -149,7 +149,7 @@ TetMesh one_tet() {
   return m;
 }
 
-BoundaryQueryFn plane_below(double z0) {  // model = {z < z0}
+compress_test::ShapeFn plane_below(double z0) {  // model = {z < z0}
   return [z0](const Vec3& p) { return BoundaryTarget{{p.x, p.y, z0}, p.z - z0}; };
 }
 
@@ -163,7 +163,7 @@ TEST(CompressRun, MarkedVertexHeadingIntoItsFaceIsHaltedAtTheFloor) {
   params.clamp_steps = true;  // approach the floor in ever shorter steps instead of stopping early
   params.max_steps = 60;
   params.record_history = true;
-  const auto r = compress_to_boundary(mesh, {0, 0, 0, 1}, 3, plane_below(-5.0), params);
+  const auto r = compress_to_boundary(mesh, {0, 0, 0, 1}, 3, compress_test::per_vertex(plane_below(-5.0)), params);
   EXPECT_EQ(r.arrived_count, 0);
   EXPECT_GE(r.min_height_ratio, params.min_height_fraction);
   EXPECT_LT(r.min_height_ratio, 0.45);  // it did reach the floor
@@ -180,7 +180,7 @@ TEST(CompressRun, MarkedVertexCrossingAPlaneIsPlacedOnItAndFixed) {
   const TetMesh mesh = one_tet();
   const auto target = plane_below(0.55);
   int calls = 0, last_total = 0;
-  const auto r = compress_to_boundary(mesh, {0, 0, 0, 1}, 3, target, {}, [&](int, int, int total) {
+  const auto r = compress_to_boundary(mesh, {0, 0, 0, 1}, 3, compress_test::per_vertex(target), {}, [&](int, int, int total) {
     ++calls;
     last_total = total;
   });
@@ -197,9 +197,10 @@ TEST(CompressRun, MarkedVertexCrossingAPlaneIsPlacedOnItAndFixed) {
   two.vertices.push_back({0.3, 0.3, -1.0});
   two.tets.push_back({0, 2, 1, 4});
   two.int_cell_data[0].second.push_back(3);
+  two.tet_region.push_back(1);
   CompressParams long_run;
   long_run.max_steps = 200;
-  const auto r2 = compress_to_boundary(two, {0, 0, 0, 1, 1}, 3, plane_below(0.55), long_run);
+  const auto r2 = compress_to_boundary(two, {0, 0, 0, 1, 1}, 3, compress_test::per_vertex(plane_below(0.55)), long_run);
   EXPECT_EQ(r2.arrived[3], 1);
   EXPECT_EQ(r2.positions[3].z, 0.55);
   EXPECT_GT(compress_test::min_signed_volume6(r2.positions, two.tets), 0.0);
@@ -208,19 +209,19 @@ TEST(CompressRun, MarkedVertexCrossingAPlaneIsPlacedOnItAndFixed) {
 TEST(CompressRun, RejectsBadInput) {
   const TetMesh mesh = one_tet();
   const auto target = plane_below(0.5);
-  EXPECT_THROW(compress_to_boundary(mesh, {0, 0, 1}, 3, target), InvalidInput);
-  EXPECT_THROW(compress_to_boundary(mesh, {1, 1, 1, 1}, 3, target), InvalidInput);
-  EXPECT_THROW(compress_to_boundary(mesh, {0, 0, 0, 1}, 2, target), InvalidInput);  // level 3 > 2
+  EXPECT_THROW(compress_to_boundary(mesh, {0, 0, 1}, 3, compress_test::per_vertex(target)), InvalidInput);
+  EXPECT_THROW(compress_to_boundary(mesh, {1, 1, 1, 1}, 3, compress_test::per_vertex(target)), InvalidInput);
+  EXPECT_THROW(compress_to_boundary(mesh, {0, 0, 0, 1}, 2, compress_test::per_vertex(target)), InvalidInput);  // level 3 > 2
   TetMesh flipped = mesh;
   std::swap(flipped.tets[0][0], flipped.tets[0][1]);
-  EXPECT_THROW(compress_to_boundary(flipped, {0, 0, 0, 1}, 3, target), InvalidInput);
+  EXPECT_THROW(compress_to_boundary(flipped, {0, 0, 0, 1}, 3, compress_test::per_vertex(target)), InvalidInput);
   CompressParams bad;
   bad.altitude_springs_per_tet = 2;
-  EXPECT_THROW(compress_to_boundary(mesh, {0, 0, 0, 1}, 3, target, bad), InvalidInput);
+  EXPECT_THROW(compress_to_boundary(mesh, {0, 0, 0, 1}, 3, compress_test::per_vertex(target), bad), InvalidInput);
 }
 
 // Graded grids around analytic shapes.
-void check_compressed(const compress_test::DMeshCase& c, const BoundaryQueryFn& shape,
+void check_compressed(const compress_test::DMeshCase& c, const compress_test::ShapeFn& shape,
                       const CompressResult& r, const CompressParams& params, const char* name) {
   ASSERT_EQ(r.positions.size(), c.mesh.vertices.size());
   EXPECT_GT(compress_test::min_signed_volume6(r.positions, c.mesh.tets), 0.0) << name;
@@ -249,11 +250,11 @@ void check_compressed(const compress_test::DMeshCase& c, const BoundaryQueryFn& 
 
 TEST(CompressGrid, Sphere) {
   const Vec3 centre{0.5, 0.5, 0.5};
-  const BoundaryQueryFn shape = [&](const Vec3& p) { return compress_test::sphere_target(p, centre, 0.3); };
+  const compress_test::ShapeFn shape = [&](const Vec3& p) { return compress_test::sphere_target(p, centre, 0.3); };
   const auto c = compress_test::make_case(shape, 0.25, 6);
   ASSERT_GT(c.mesh.tets.size(), 1000u);
   const CompressParams params;
-  const auto r = compress_to_boundary(c.mesh, c.marked, c.max_level, shape, params);
+  const auto r = compress_to_boundary(c.mesh, c.marked, c.max_level, compress_test::per_vertex(shape), params);
   check_compressed(c, shape, r, params, "sphere");
 }
 
@@ -261,18 +262,18 @@ TEST(CompressGrid, Box) {
   Box3 box;
   box.extend(Vec3{0.21, 0.27, 0.3});
   box.extend(Vec3{0.78, 0.74, 0.71});
-  const BoundaryQueryFn shape = [&](const Vec3& p) { return compress_test::box_target(p, box); };
+  const compress_test::ShapeFn shape = [&](const Vec3& p) { return compress_test::box_target(p, box); };
   const auto c = compress_test::make_case(shape, 0.25, 6);
   ASSERT_GT(c.mesh.tets.size(), 1000u);
   const CompressParams params;
-  const auto r = compress_to_boundary(c.mesh, c.marked, c.max_level, shape, params);
+  const auto r = compress_to_boundary(c.mesh, c.marked, c.max_level, compress_test::per_vertex(shape), params);
   check_compressed(c, shape, r, params, "box");
 }
 
 TEST(CompressGrid, TorusSameResultForOneAndTwoThreads) {
   // Level 9 leaves a few marked vertices stuck (cap tets: 3 marked, 2 of them arrived).
   const Vec3 centre{0.5, 0.5, 0.5};
-  const BoundaryQueryFn shape = [&](const Vec3& p) {
+  const compress_test::ShapeFn shape = [&](const Vec3& p) {
     return compress_test::torus_target(p, centre, 0.28, 0.12);
   };
   const auto c = compress_test::make_case(shape, 0.25, 9);
@@ -280,11 +281,11 @@ TEST(CompressGrid, TorusSameResultForOneAndTwoThreads) {
   CompressResult one, two;
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = compress_to_boundary(c.mesh, c.marked, c.max_level, shape, params);
+    one = compress_to_boundary(c.mesh, c.marked, c.max_level, compress_test::per_vertex(shape), params);
   }
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    two = compress_to_boundary(c.mesh, c.marked, c.max_level, shape, params);
+    two = compress_to_boundary(c.mesh, c.marked, c.max_level, compress_test::per_vertex(shape), params);
   }
   EXPECT_EQ(one.steps, two.steps);
   EXPECT_EQ(one.arrived, two.arrived);

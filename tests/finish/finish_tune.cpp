@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
   c.mesh.tet_region.assign(c.mesh.tets.size(), 1);
 
   const double gap_before = hull_edge_gap(c.mesh, distance);
-  const ProjectionFn project = [&](const Vec3& p) { return distance.nearest(p).closest; };
+  const ProjectionFn project = [&](int32_t, const Vec3& p) { return distance.nearest(p).closest; };
   const FinishResult f = finish_mesh(c.mesh, c.on_surface, c.pending, project, params);
   const QualitySummary q = summarize_quality(c.mesh);
   const double gap_after = hull_edge_gap(c.mesh, distance);

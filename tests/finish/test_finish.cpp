@@ -122,7 +122,7 @@ TEST(Finish, SurfaceVertexStaysOnPlane) {
   TetMesh mesh = cone({0.55, 0.3, 0}, regular_ring(6, 1.0));
   std::vector<uint8_t> on_surface(mesh.vertices.size(), 0);
   on_surface[0] = 1;
-  const ProjectionFn plane = [](const Vec3& p) { return Vec3{p.x, p.y, 0.0}; };
+  const ProjectionFn plane = [](int32_t, const Vec3& p) { return Vec3{p.x, p.y, 0.0}; };
   const double before = summary(mesh).min_dihedral_deg;
   FinishParams params;
   params.target_dihedral_deg = 60.0;  // keep working past the default target
@@ -146,7 +146,7 @@ TEST(Finish, SurfaceVerticesStayOnSphere) {
   ASSERT_EQ(summary(mesh).n_inverted, 0);
   std::vector<uint8_t> on_surface(mesh.vertices.size(), 1);
   on_surface[1] = 0;
-  const ProjectionFn sphere = [](const Vec3& p) { return normalized(p); };
+  const ProjectionFn sphere = [](int32_t, const Vec3& p) { return normalized(p); };
   const double before = summary(mesh).min_dihedral_deg;
   FinishParams params;
   params.target_dihedral_deg = 60.0;
@@ -166,7 +166,7 @@ TEST(Finish, PendingVertexIsPlaced) {
   TetMesh mesh = cone({0.1, 0.05, 0.08}, regular_ring(6, 1.0));  // halted above the plane
   std::vector<uint8_t> pending(mesh.vertices.size(), 0);
   pending[0] = 1;
-  const ProjectionFn plane = [](const Vec3& p) { return Vec3{p.x, p.y, 0.0}; };
+  const ProjectionFn plane = [](int32_t, const Vec3& p) { return Vec3{p.x, p.y, 0.0}; };
   const FinishResult r = finish_mesh(mesh, {}, pending, plane);
   EXPECT_EQ(r.pending, 1);
   EXPECT_EQ(r.pending_placed, 1);
@@ -182,7 +182,7 @@ TEST(Finish, PendingPlacementThatWouldInvertIsShortened) {
   TetMesh mesh = cone({0, 0, 0.05}, regular_ring(6, 1.0));
   std::vector<uint8_t> pending(mesh.vertices.size(), 0);
   pending[0] = 1;
-  const ProjectionFn far = [](const Vec3&) { return Vec3{3, 0, 0}; };
+  const ProjectionFn far = [](int32_t, const Vec3&) { return Vec3{3, 0, 0}; };
   FinishParams params;
   params.pending_min_dihedral_deg = 0.0;
   const FinishResult r = finish_mesh(mesh, {}, pending, far, params);
@@ -194,9 +194,9 @@ TEST(Finish, PendingPlacementThatWouldInvertIsShortened) {
 
 TEST(Finish, RejectsBadInput) {
   TetMesh mesh = split_tet({0.25, 0.25, 0.25});
-  EXPECT_THROW(finish_mesh(mesh, {1, 0}, {}, [](const Vec3& p) { return p; }), InvalidInput);
+  EXPECT_THROW(finish_mesh(mesh, {1, 0}, {}, [](int32_t, const Vec3& p) { return p; }), InvalidInput);
   EXPECT_THROW(finish_mesh(mesh, {1, 0, 0, 0, 0}, {}, {}), InvalidInput);  // no projection
-  EXPECT_THROW(finish_mesh(mesh, {1, 0, 0, 0, 0}, {1, 0, 0, 0, 0}, [](const Vec3& p) { return p; }),
+  EXPECT_THROW(finish_mesh(mesh, {1, 0, 0, 0, 0}, {1, 0, 0, 0, 0}, [](int32_t, const Vec3& p) { return p; }),
                InvalidInput);
   FinishParams params;
   params.shrink = 1.0;
@@ -271,11 +271,13 @@ Vec3 box_surface_point(const Vec3& p) {
 
 double box_gap(const Vec3& p) { return norm(box_surface_point(p) - p); }
 
+Vec3 box_projection(int32_t, const Vec3& p) { return box_surface_point(p); }
+
 TEST(Finish, JitteredKuhnGridImproves) {
   BoxCase c = jittered_kuhn_box(6, 0.2, 7);
   const QualitySummary before = summary(c.mesh);
   ASSERT_EQ(before.n_inverted + before.n_zero_volume, 0);
-  const FinishResult r = finish_mesh(c.mesh, c.on_surface, {}, box_surface_point);
+  const FinishResult r = finish_mesh(c.mesh, c.on_surface, {}, box_projection);
   const QualitySummary after = summary(c.mesh);
   EXPECT_GT(after.min_dihedral_deg, before.min_dihedral_deg + 3.0);
   EXPECT_EQ(after.n_inverted + after.n_zero_volume + after.n_nonpositive, 0);
@@ -295,9 +297,9 @@ TEST(Finish, SameResultForAnyThreadCount) {
   BoxCase b = a;
   {
     const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    finish_mesh(a.mesh, a.on_surface, {}, box_surface_point);
+    finish_mesh(a.mesh, a.on_surface, {}, box_projection);
   }
-  finish_mesh(b.mesh, b.on_surface, {}, box_surface_point);
+  finish_mesh(b.mesh, b.on_surface, {}, box_projection);
   ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size());
   for (std::size_t v = 0; v < a.mesh.vertices.size(); ++v) EXPECT_EQ(a.mesh.vertices[v], b.mesh.vertices[v]) << v;
 }
@@ -320,7 +322,7 @@ TEST(FinishRegression, CompressedSpot) {
   }
   ASSERT_GT(pending_count, 0);
   const BoundaryDistance distance(model);
-  const ProjectionFn project = [&](const Vec3& p) { return distance.nearest(p).closest; };
+  const ProjectionFn project = [&](int32_t, const Vec3& p) { return distance.nearest(p).closest; };
   const QualitySummary before = summarize_quality(mesh);
   const FinishResult r = finish_mesh(mesh, compressed.arrived, pending, project);
   const QualitySummary after = summarize_quality(mesh);
