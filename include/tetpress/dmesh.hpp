@@ -107,4 +107,61 @@ struct DMesh {
 // after max_passes (the message gives the counts left).
 DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshParams& params = {});
 
+// ---------------------------------------------------------------- several regions (DESIGN §5)
+//
+// label_regions labels the tets of a d-mesh built on phi_M (the union of the regions) with
+// the model's regions and marks the vertices of the delimiting surfaces:
+//  - per region r the enveloped set E_r is the 25% rule on phi_r (the signed distance to the
+//    boundary of r): a vertex in r, not marked in the d-mesh, whose every edge neighbour j has
+//    phi_r(j) <= -((1 - f) / f) phi_r(i); for j in r that always holds, for j outside r it
+//    takes the distance from j to the boundary of r. The sets are disjoint;
+//  - a tet takes the smallest r among the E_r of its vertices ("the smaller id solves the
+//    interface"); a tet touching no E_r takes the region of its centroid (else the smallest
+//    region of its vertices, else the smallest region of the model);
+//  - the labels around a vertex form its label set (bit 0: it lies on the d-mesh boundary or
+//    was marked in the d-mesh); a vertex with two or more labels is marked: its target is the
+//    interface between its two labels, or the junction of its three or more;
+//  - an edge with both ends marked on no surface face (a face with one tet or between two
+//    labels) is bisected; its midpoint keeps the label around it and is not marked (one pass
+//    removes them all: labels travel to the pieces, and every new edge has an unmarked end);
+//  - a tet whose four vertices are still marked (all its edges on surfaces, as where three
+//    labels meet) takes the label of the rest of the star of one of its vertices when that
+//    rest has one label and the vertex is not on the hull (the vertex is then unmarked);
+//    failing that, its vertex farthest from the input boundary loses its mark (it stays put).
+// So no tet has four marked vertices.
+// Deterministic for any thread count.
+
+// The region containing p (0 = exterior) and its distance to the nearest input triangle.
+struct RegionSample {
+  int32_t region = 0;
+  double distance = 0.0;
+};
+using RegionSampleFn = std::function<RegionSample(const Vec3&)>;
+// Unsigned distance from p to the boundary of region r (thread-safe).
+using RegionBoundaryDistanceFn = std::function<double(const Vec3&, int32_t region)>;
+
+struct RegionLabelStats {
+  int64_t enveloped = 0;              // vertices in some E_r
+  int64_t centroid_labelled = 0;      // tets touching no E_r
+  int64_t interface_vertices = 0;     // marked, two labels
+  int64_t junction_vertices = 0;      // marked, three or more labels
+  int64_t edges_bisected = 0;         // internal edges with both ends marked
+  int64_t relabelled_four_marked = 0; // tets with four marked vertices relabelled (see above)
+  int64_t unmarked_four_marked = 0;   // marks dropped so that no tet has four marked vertices
+  int64_t boundary_distance_queries = 0;
+};
+
+struct RegionLabels {
+  // Per vertex: bit r set when a tet labelled r is incident (bit 0: on the d-mesh boundary or
+  // marked in the d-mesh). Region ids must be < 64.
+  std::vector<uint64_t> vertex_labels;
+  RegionLabelStats stats;
+};
+
+// Relabels `dmesh` in place (tet_region = region ids, marked updated; vertices appended and
+// tets split by the bisections, phi / enveloped / source_vertex extended alike). Throws
+// InvalidInput for a region id outside [0, 63] or mismatched sizes.
+RegionLabels label_regions(DMesh& dmesh, const RegionSampleFn& sample, const RegionBoundaryDistanceFn& boundary_distance,
+                           const DMeshParams& params = {});
+
 }  // namespace tetpress
