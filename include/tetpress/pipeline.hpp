@@ -65,6 +65,13 @@ struct PipelineStats {
   int64_t finish_vertices_moved = 0;
   int64_t finish_pending_placed = 0;
   double max_distance_left_after_finish = 0.0;
+  // Several regions: the labelling of the d-mesh, and how the targets were found.
+  bool multi_region = false;
+  RegionLabelStats labels;
+  int64_t interface_targets = 0;  // marked vertices aimed at the interface of their two labels
+  int64_t junction_targets = 0;   // marked vertices aimed at the junction of their 3+ labels
+  int64_t target_fallbacks = 0;   // marked vertices whose labels meet nowhere in the input:
+                                  // aimed at the nearest of the interfaces among their labels
   std::vector<StageTiming> timings;
 };
 
@@ -80,11 +87,14 @@ struct PipelineResult {
 };
 
 // Runs the stages up to options.stop_after. The grid stage labels its tets 1 "inside"
-// (all four vertices inside the model), 2 "crossing", 3 "outside"; later stages label each
-// tet with the region that contains its centroid (named as in the model). The d-mesh and
-// compression work on the model's outer boundary (the triangles with the exterior on one
-// side). Throws InvalidInput for unusable options, MeshingFailed when a stage cannot produce
-// a valid mesh.
+// (all four vertices inside the model), 2 "crossing", 3 "outside". The d-mesh is built on the
+// model's outer boundary (the triangles with the exterior on one side); with one region every
+// kept tet is in it; with several, label_regions (dmesh.hpp) gives each tet its region and
+// marks the vertices of the delimiting surfaces. The compression then pushes each marked
+// vertex onto the input surface between its labels: the r|s interface for two, the junction
+// curve for three or more (junction_curves.hpp), else the nearest interface among them.
+// Throws InvalidInput for unusable options, MeshingFailed when a stage cannot produce a
+// valid mesh.
 PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& options,
                             const ProgressFn& progress = {});
 

@@ -2,9 +2,13 @@
 // The stages know nothing of each other: the callables that connect them are made here.
 #include "tetpress/pipeline.hpp"
 
-#include <chrono>
 #include <algorithm>
+#include <bit>
+#include <chrono>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
 #include <optional>
 
 #include <fmt/format.h>
@@ -14,6 +18,7 @@
 #include "tetpress/bmt.hpp"
 #include "tetpress/distance.hpp"
 #include "tetpress/errors.hpp"
+#include "tetpress/junction_curves.hpp"
 
 namespace tetpress {
 namespace {
@@ -101,6 +106,97 @@ void label_by_centroid(TetMesh& mesh, const BoundaryModel& model, const Boundary
     for (std::size_t k = 0; region == 0 && k < 4; ++k) region = distance.region_of(mesh.vertices[static_cast<std::size_t>(tet[k])]);
     mesh.tet_region[t] = region == 0 ? 1 : region;
   });
+}
+
+// The triangles with region r on one side, as the boundary of one region 1 (outward normals).
+BoundaryModel region_boundary(const BoundaryModel& model, int32_t r) {
+  BoundaryModel part;
+  part.vertices = model.vertices;
+  part.source = model.source;
+  part.region_names = {{0, "exterior"}, {1, "region"}};
+  part.patches = {{"boundary", {1, 0}}};
+  for (std::size_t t = 0; t < model.triangles.size(); ++t) {
+    const RegionPair& pair = model.triangle_regions[t];
+    if (pair.from != r && pair.to != r) continue;
+    Triangle triangle = model.triangles[t];
+    if (pair.to == r) std::swap(triangle[1], triangle[2]);
+    part.triangles.push_back(triangle);
+    part.triangle_regions.push_back({1, 0});
+    part.triangle_patch.push_back(0);
+  }
+  return part;
+}
+
+int count_regions(const BoundaryModel& model) {
+  std::vector<int32_t> ids;
+  for (const RegionPair& pair : model.triangle_regions) {
+    if (pair.from != 0) ids.push_back(pair.from);
+    if (pair.to != 0) ids.push_back(pair.to);
+  }
+  std::sort(ids.begin(), ids.end());
+  return static_cast<int>(std::unique(ids.begin(), ids.end()) - ids.begin());
+}
+
+// The input surfaces the marked vertices of a labelled d-mesh are pushed onto: per vertex its
+// label set, the interface of two labels, the junction of three or more, else (the labels
+// meet nowhere in the input) the nearest interface among them.
+class RegionTargets {
+ public:
+  RegionTargets(const BoundaryModel& model, const BoundaryDistance& distance, std::vector<uint64_t> labels)
+      : distance_(distance), junctions_(model), labels_(std::move(labels)) {
+    for (const RegionPair& pair : model.triangle_regions) {
+      if (pair.from < 0 || pair.from >= 64 || pair.to < 0 || pair.to >= 64) continue;
+      pairs_.push_back(region_bit(pair.from) | region_bit(pair.to));
+    }
+    std::sort(pairs_.begin(), pairs_.end());
+    pairs_.erase(std::unique(pairs_.begin(), pairs_.end()), pairs_.end());
+  }
+
+  enum class Kind { interface, junction, fallback };
+  Kind kind(uint64_t mask) const {
+    if (std::popcount(mask) == 2) return has_pair(mask) ? Kind::interface : Kind::fallback;
+    for (const RegionMask set : junctions_.region_sets())
+      if ((set & ~mask) == 0) return Kind::junction;
+    return Kind::fallback;
+  }
+
+  BoundaryTarget operator()(int32_t vertex, const Vec3& p) const {
+    const uint64_t mask = labels_[static_cast<std::size_t>(vertex)];
+    if (std::popcount(mask) == 2 && has_pair(mask)) {
+      const int32_t a = std::countr_zero(mask), b = 63 - std::countl_zero(mask);
+      const NearestResult r = distance_.nearest_between(p, a, b);
+      return {r.closest, r.region == b ? -r.distance : r.distance, false};
+    }
+    if (std::popcount(mask) >= 3) {
+      const JunctionNearest j = junctions_.nearest(p, mask);
+      if (std::isfinite(j.distance)) return {j.closest, j.distance, true};
+    }
+    BoundaryTarget best{p, std::numeric_limits<double>::infinity(), true};
+    for (const RegionMask pair : pairs_) {
+      if ((pair & ~mask) != 0) continue;
+      const int32_t a = std::countr_zero(pair), b = 63 - std::countl_zero(pair);
+      const NearestResult r = distance_.nearest_between(p, a, b);
+      if (r.distance < best.signed_distance) best = {r.closest, r.distance, true};
+    }
+    if (!std::isfinite(best.signed_distance)) {
+      const NearestResult r = distance_.nearest(p);
+      best = {r.closest, r.distance, true};
+    }
+    return best;
+  }
+
+ private:
+  bool has_pair(uint64_t mask) const { return std::binary_search(pairs_.begin(), pairs_.end(), mask); }
+  const BoundaryDistance& distance_;
+  JunctionCurves junctions_;
+  std::vector<uint64_t> labels_;
+  std::vector<RegionMask> pairs_;  // the region pairs of the input triangles, sorted
+};
+
+void name_regions(TetMesh& mesh, const BoundaryModel& model) {
+  mesh.region_names.clear();
+  for (const auto& [id, name] : model.region_names)
+    if (id != 0) mesh.region_names[id] = name;
 }
 
 }  // namespace
@@ -194,10 +290,54 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
   stats.dmesh = dmesh.stats;
   spdlog::info("dmesh: {} tets, {} enveloped and {} marked vertices, {} passes", dmesh.stats.tets,
                dmesh.stats.enveloped, dmesh.stats.marked, dmesh.stats.passes);
+
+  // Several regions: label the kept tets, mark the delimiting surfaces, aim at the interfaces.
+  stats.multi_region = count_regions(model) > 1;
+  std::optional<RegionTargets> targets;
+  if (stats.multi_region) {
+    const StageClock clock(stats, "regions");
+    std::vector<std::unique_ptr<BoundaryDistance>> region_distance;
+    for (const auto& [id, name] : model.region_names) {
+      if (id <= 0) continue;
+      if (static_cast<std::size_t>(id) >= region_distance.size()) region_distance.resize(static_cast<std::size_t>(id) + 1);
+      region_distance[static_cast<std::size_t>(id)] = std::make_unique<BoundaryDistance>(region_boundary(model, id));
+    }
+    const RegionSampleFn sample = [&](const Vec3& p) {
+      const NearestResult r = distance->nearest(p);
+      return RegionSample{r.region, r.distance};
+    };
+    const RegionBoundaryDistanceFn to_region = [&](const Vec3& p, int32_t r) {
+      const auto slot = static_cast<std::size_t>(r);
+      if (r <= 0 || slot >= region_distance.size() || !region_distance[slot]) return std::numeric_limits<double>::infinity();
+      return region_distance[slot]->nearest(p).distance;
+    };
+    RegionLabels labels = label_regions(dmesh, sample, to_region, options.dmesh);
+    stats.labels = labels.stats;
+    targets.emplace(model, *distance, labels.vertex_labels);
+    for (std::size_t v = 0; v < dmesh.marked.size(); ++v) {
+      if (!dmesh.marked[v]) continue;
+      switch (targets->kind(labels.vertex_labels[v])) {
+        case RegionTargets::Kind::interface: ++stats.interface_targets; break;
+        case RegionTargets::Kind::junction: ++stats.junction_targets; break;
+        case RegionTargets::Kind::fallback: ++stats.target_fallbacks; break;
+      }
+    }
+    spdlog::info("regions: {} tets labelled by centroid, {} interface and {} junction vertices, {} edges bisected, "
+                 "{} tets relabelled and {} marks dropped (four marked), {} target fallbacks",
+                 stats.labels.centroid_labelled, stats.labels.interface_vertices, stats.labels.junction_vertices,
+                 stats.labels.edges_bisected, stats.labels.relabelled_four_marked, stats.labels.unmarked_four_marked, stats.target_fallbacks);
+  }
   result.mesh = std::move(dmesh.mesh);
   result.marked = dmesh.marked;
+  const auto finish_labels = [&] {
+    if (stats.multi_region) {
+      name_regions(result.mesh, model);
+    } else {
+      label_by_centroid(result.mesh, model, *distance);
+    }
+  };
   if (options.stop_after == PipelineStage::dmesh) {
-    label_by_centroid(result.mesh, model, *distance);
+    finish_labels();
     report(progress, "dmesh", 1.0);
     return result;
   }
@@ -205,10 +345,11 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
   report(progress, "compress", 0.0);
   {
     const StageClock clock(stats, "compress");
-    const BoundaryQueryFn boundary = [&](const Vec3& p) {
+    BoundaryQueryFn boundary = [&](int32_t, const Vec3& p) {
       const NearestResult nearest = hull_distance->nearest(p);
       return BoundaryTarget{nearest.closest, nearest.region != 0 ? -nearest.distance : nearest.distance};
     };
+    if (targets) boundary = [&](int32_t v, const Vec3& p) { return (*targets)(v, p); };
     const auto compress_progress = [&](int, int arrived, int total) {
       report(progress, "compress", total > 0 ? static_cast<double>(arrived) / total : 1.0);
     };
@@ -216,8 +357,9 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
     int deepest = stats.max_level;
     for (const auto& [name, values] : result.mesh.int_cell_data)
       if (name == "level" && !values.empty()) deepest = std::max(deepest, *std::max_element(values.begin(), values.end()));
+    const CompressParams& cp = options.compress;
     const CompressResult compressed = compress_to_boundary(result.mesh, dmesh.marked, deepest, boundary,
-                                                           options.compress, compress_progress);
+                                                           cp, compress_progress);
     result.mesh.vertices = compressed.positions;
     result.arrived = compressed.arrived;
     stats.compress_steps = compressed.steps;
@@ -239,7 +381,8 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
     report(progress, "finish", 0.0);
     std::vector<uint8_t> pending(result.mesh.vertices.size(), 0);
     for (std::size_t v = 0; v < pending.size(); ++v) pending[v] = result.marked[v] && !result.arrived[v] ? 1 : 0;
-    const ProjectionFn project = [&](const Vec3& p) { return hull_distance->nearest(p).closest; };
+    ProjectionFn project = [&](int32_t, const Vec3& p) { return hull_distance->nearest(p).closest; };
+    if (targets) project = [&](int32_t v, const Vec3& p) { return (*targets)(v, p).closest; };
     FinishResult finished = finish_mesh(result.mesh, result.arrived, pending, project, options.finish_params);
     if (finished.inverted_after > 0)
       throw MeshingFailed(fmt::format("finishing left {} inverted tets", finished.inverted_after));
@@ -255,7 +398,7 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
                  finished.max_dihedral_after_deg, finished.vertices_moved, finished.pending_placed, finished.pending);
     report(progress, "finish", 1.0);
   }
-  label_by_centroid(result.mesh, model, *distance);
+  finish_labels();
   return result;
 }
 
