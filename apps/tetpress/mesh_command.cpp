@@ -2,10 +2,15 @@
 // and the JSON report (both atomically) and prints a short summary on stderr.
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -95,10 +100,64 @@ double input_volume(const ModelCheck& check) {
   return volume;
 }
 
-nlohmann::json quality_json(const QualitySummary& q) {
+// A finite number, or null (an empty side of an interface gives +infinity).
+nlohmann::json finite_or_null(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); }
+
+std::string region_name(const BoundaryModel& model, int32_t region) {
+  const auto it = model.region_names.find(region);
+  return it != model.region_names.end() ? it->second : (region == 0 ? "exterior" : fmt::format("region {}", region));
+}
+
+// Per region: the mesh's tets and figures beside the input's enclosed volume, for every region
+// of the input or the mesh (a region the mesh lost has 0 tets and null angles).
+struct RegionRow {
+  int32_t id = 0;
+  const RegionQuality* mesh = nullptr;  // null: no tet carries the label
+  double input_volume = 0.0;
+  bool in_input = false;
+  double volume_error_rel() const {
+    return in_input && input_volume > 0.0 ? (mesh != nullptr ? mesh->volume : 0.0) / input_volume - 1.0
+                                          : std::numeric_limits<double>::quiet_NaN();
+  }
+};
+
+std::vector<RegionRow> region_rows(const QualitySummary& q, const ModelCheck& check) {
+  std::map<int32_t, RegionRow> rows;
+  for (const RegionFacts& region : check.regions) {
+    if (region.id == 0) continue;
+    RegionRow& row = rows[region.id];
+    row.id = region.id;
+    row.input_volume = region.enclosed_volume;
+    row.in_input = true;
+  }
+  for (const RegionQuality& region : q.regions) {
+    RegionRow& row = rows[region.region];
+    row.id = region.region;
+    row.mesh = &region;
+  }
+  std::vector<RegionRow> out;
+  for (const auto& [id, row] : rows) out.push_back(row);
+  return out;
+}
+
+nlohmann::json quality_json(const QualitySummary& q, const BoundaryModel& model, const ModelCheck& check) {
   nlohmann::json regions = nlohmann::json::array();
-  for (const RegionQuality& r : q.regions)
-    regions.push_back({{"region", r.region}, {"tets", r.tets}, {"volume", r.volume}, {"min_dihedral_deg", r.min_dihedral_deg}});
+  for (const RegionRow& row : region_rows(q, check)) {
+    const RegionQuality empty{};
+    const RegionQuality& r = row.mesh != nullptr ? *row.mesh : empty;
+    const bool has_tets = row.mesh != nullptr;
+    regions.push_back({{"region", row.id},
+                       {"id", row.id},
+                       {"name", region_name(model, row.id)},
+                       {"tets", r.tets},
+                       {"volume", r.volume},
+                       {"input_volume", row.in_input ? nlohmann::json(row.input_volume) : nlohmann::json()},
+                       {"volume_error_rel", finite_or_null(row.volume_error_rel())},
+                       {"min_dihedral_deg", has_tets ? nlohmann::json(r.min_dihedral_deg) : nlohmann::json()},
+                       {"max_dihedral_deg", has_tets ? nlohmann::json(r.max_dihedral_deg) : nlohmann::json()},
+                       {"min_radius_ratio", has_tets ? nlohmann::json(r.min_radius_ratio) : nlohmann::json()},
+                       {"mean_radius_ratio", has_tets ? nlohmann::json(r.mean_radius_ratio) : nlohmann::json()}});
+  }
   return {{"vertices", q.n_vertices},
           {"tets", q.n_tets},
           {"min_dihedral_deg", q.min_dihedral_deg},
@@ -113,6 +172,40 @@ nlohmann::json quality_json(const QualitySummary& q) {
           {"zero_volume", q.n_zero_volume},
           {"total_volume", q.total_volume},
           {"regions", regions}};
+}
+
+nlohmann::json one_sided_json(const OneSidedDistance& d) {
+  return {{"max", finite_or_null(d.max)}, {"mean", finite_or_null(d.mean)}, {"samples", d.samples}};
+}
+
+// Per region pair {a, b} (a < b, 0 = exterior): the distances between the mesh faces and the
+// input triangles of that pair; null distances when one side has none.
+nlohmann::json interfaces_json(const std::vector<PairFidelity>& pairs, const BoundaryModel& model,
+                               double finest_edge) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const PairFidelity& pair : pairs) {
+    out.push_back({{"regions", {pair.a, pair.b}},
+                   {"names", {region_name(model, pair.a), region_name(model, pair.b)}},
+                   {"mesh_faces", pair.mesh_faces},
+                   {"input_triangles", pair.input_triangles},
+                   {"hausdorff", finite_or_null(pair.hausdorff())},
+                   {"hausdorff_over_finest_edge", finite_or_null(pair.hausdorff() / finest_edge)},
+                   {"mean_symmetric", finite_or_null(pair.mean_symmetric())},
+                   {"mesh_to_input", one_sided_json(pair.mesh_to_input)},
+                   {"input_to_mesh", one_sided_json(pair.input_to_mesh)}});
+  }
+  return out;
+}
+
+// 1234567 -> "1,234,567".
+std::string with_thousands(int64_t value) {
+  std::string digits = std::to_string(value < 0 ? -value : value);
+  std::string out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return value < 0 ? "-" + out : out;
 }
 
 }  // namespace
@@ -161,7 +254,8 @@ int run_mesh(const MeshCommandOptions& options) {
   // How far the boundary is from the input (not part of the meshing time).
   const auto evaluate_start = std::chrono::steady_clock::now();
   const bool fitted = stop_after == PipelineStage::compress || stop_after == PipelineStage::finish;
-  const Fidelity fidelity = fitted ? measure_fidelity(model, result.mesh) : Fidelity{};
+  const FidelityReport measured = fitted ? measure_fidelity_report(model, result.mesh) : FidelityReport{};
+  const Fidelity& fidelity = measured.global;
   const double evaluate_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - evaluate_start).count();
 
@@ -212,7 +306,7 @@ int run_mesh(const MeshCommandOptions& options) {
           {"vertices_moved", stats.finish_vertices_moved},
           {"halted_placed", stats.finish_pending_placed},
           {"max_distance_left", stats.max_distance_left_after_finish}}},
-        {"quality", quality_json(quality)},
+        {"quality", quality_json(quality, model, check)},
         {"fidelity",
          {{"measured", fitted},
           {"bbox_diagonal", fidelity.diagonal},
@@ -226,7 +320,8 @@ int run_mesh(const MeshCommandOptions& options) {
                              {"samples", fidelity.input_to_mesh.samples}}},
           {"volume_input", input_volume(check)},
           {"volume_mesh", quality.total_volume},
-          {"volume_error_rel", input_volume(check) > 0 ? quality.total_volume / input_volume(check) - 1.0 : 0.0}}},
+          {"volume_error_rel", input_volume(check) > 0 ? quality.total_volume / input_volume(check) - 1.0 : 0.0},
+          {"interfaces", interfaces_json(measured.pairs, model, stats.finest_edge_length)}}},
         {"evaluate_seconds", evaluate_seconds},
         {"seconds", timings},
         {"total_seconds", seconds},
@@ -246,6 +341,29 @@ int run_mesh(const MeshCommandOptions& options) {
                                fidelity.hausdorff(), 100.0 * fidelity.hausdorff() / fidelity.diagonal,
                                fidelity.hausdorff() / result.stats.finest_edge_length, fidelity.mean_symmetric(),
                                100.0 * (quality.total_volume / input_volume(check) - 1.0));
+    // Per region and the worst interface, only for several regions (else the lines above say it).
+    const std::vector<RegionRow> rows = region_rows(quality, check);
+    if (rows.size() > 1) {
+      for (const RegionRow& row : rows) {
+        const std::string volume =
+            std::isfinite(row.volume_error_rel()) ? fmt::format("volume {:+.2f}%", 100.0 * row.volume_error_rel())
+                                                  : std::string(row.in_input ? "volume n/a" : "not in the input");
+        const std::string angles =
+            row.mesh != nullptr ? fmt::format(", {:.1f}..{:.1f} deg", row.mesh->min_dihedral_deg, row.mesh->max_dihedral_deg)
+                                : std::string();
+        std::cerr << fmt::format("tetpress: region {} {}: {} tets, {}{}\n", row.id, region_name(model, row.id),
+                                 with_thousands(row.mesh != nullptr ? row.mesh->tets : 0), volume, angles);
+      }
+    }
+    if (measured.pairs.size() > 1) {
+      const auto worst = std::max_element(measured.pairs.begin(), measured.pairs.end(),
+                                          [](const PairFidelity& x, const PairFidelity& y) { return x.hausdorff() < y.hausdorff(); });
+      const std::string what =
+          worst->measured() ? fmt::format("Hausdorff {:.2f} x finest edge", worst->hausdorff() / result.stats.finest_edge_length)
+                            : fmt::format("{} mesh faces, {} input triangles", worst->mesh_faces, worst->input_triangles);
+      std::cerr << fmt::format("tetpress: worst interface {} {}|{}: {}\n", fmt::format("{}|{}", worst->a, worst->b),
+                               region_name(model, worst->a), region_name(model, worst->b), what);
+    }
   }
   return 0;
 }

@@ -1,6 +1,9 @@
 // How far a tet mesh's boundary lies from the input boundary: sampled two-sided distances
-// (Hausdorff and mean), measured the way ../shared/tools/tetquality measures them.
+// (Hausdorff and mean), measured the way ../shared/tools/tetquality measures them, globally and per region pair.
 #pragma once
+
+#include <cstdint>
+#include <vector>
 
 #include "tetpress/boundary_model.hpp"
 #include "tetpress/tet_mesh.hpp"
@@ -14,6 +17,11 @@ struct FidelityParams {
   // Triangles whose samples could hide a distance larger than the maximum found by more
   // than this (fraction of the diagonal) are sampled again, finer (as tetquality does).
   double tolerance_fraction = 1e-4;
+  // The resampling (largest excess first) adds at most this many times the initial samples
+  // per direction for the overall maximum, and as many again for the per-pair maxima: where
+  // the boundary coincides with the input (distance ~0 everywhere, as on a fitted interface)
+  // certifying the tolerance would otherwise cost ~250x the samples.
+  double refinement_budget = 2.0;
 };
 
 struct OneSidedDistance {
@@ -32,5 +40,40 @@ struct Fidelity {
 
 // The mesh boundary is every hull face and every face between two labels (as tetquality).
 Fidelity measure_fidelity(const BoundaryModel& input, const TetMesh& mesh, const FidelityParams& params = {});
+
+// The fidelity of one interface: the mesh faces between regions a and b (a hull face is
+// {0, its tet's label}) against the input triangles whose unordered region pair is {a, b}.
+// Sample spacing and tolerance are fractions of the whole input's bbox diagonal, as above.
+// When one side is empty (a pair only the mesh or only the input has), there is nothing to
+// measure against: both directions have max = mean = +infinity and 0 samples, so
+// hausdorff() and mean_symmetric() are +infinity (the report writes null).
+struct PairFidelity {
+  int32_t a = 0;  // a < b; 0 = exterior
+  int32_t b = 0;
+  int64_t mesh_faces = 0;
+  int64_t input_triangles = 0;
+  OneSidedDistance mesh_to_input;
+  OneSidedDistance input_to_mesh;
+  bool measured() const { return mesh_faces > 0 && input_triangles > 0; }
+  double hausdorff() const { return mesh_to_input.max > input_to_mesh.max ? mesh_to_input.max : input_to_mesh.max; }
+  double mean_symmetric() const { return 0.5 * (mesh_to_input.mean + input_to_mesh.mean); }
+};
+
+// Every unordered pair {a, b} occurring among the input triangles or the mesh's boundary
+// faces, sorted by (a, b). For a model with one region and the exterior this is the single
+// pair {0, 1}, equal to measure_fidelity(). Throws InvalidInput as boundary_faces() does.
+std::vector<PairFidelity> measure_interface_fidelity(const BoundaryModel& input, const TetMesh& mesh,
+                                                     const FidelityParams& params = {});
+
+// Both at once (what the report uses; the two functions above return its parts): one pass
+// of samples per direction, each sample's distance to the whole other side and to its own
+// pair's triangles there (the same query when the nearest triangle is of that pair); a
+// triangle is resampled when it could hide a larger distance for either maximum.
+struct FidelityReport {
+  Fidelity global;                // zero when either side has no triangle
+  std::vector<PairFidelity> pairs;
+};
+FidelityReport measure_fidelity_report(const BoundaryModel& input, const TetMesh& mesh,
+                                       const FidelityParams& params = {});
 
 }  // namespace tetpress

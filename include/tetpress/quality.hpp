@@ -31,11 +31,16 @@ TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 // Per-tet minimum dihedral angle (degrees), in tet order. Parallel (oneTBB).
 std::vector<double> min_dihedral_per_tet(const TetMesh& mesh);
 
+// The figures of the tets carrying one region label (tetquality gives tets, volume and min
+// dihedral per region as "regions", "region_volumes", "region_min_dihedral_deg").
 struct RegionQuality {
   int32_t region = 0;
   int64_t tets = 0;
   double volume = 0.0;  // sum of |V| of its tets
   double min_dihedral_deg = 0.0;
+  double max_dihedral_deg = 0.0;
+  double min_radius_ratio = 0.0;
+  double mean_radius_ratio = 0.0;
 };
 
 struct QualitySummary {

@@ -1,12 +1,15 @@
 // Two-sided sampled distances between a tet mesh's boundary faces and the input triangles,
-// each direction a parallel loop of exact nearest-point queries over barycentric samples.
+// globally and per region pair in one pass: a parallel loop of exact nearest-point queries.
 #include "tetpress/fidelity.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <tbb/parallel_for.h>
-#include <vector>
 
 #include "tetpress/distance.hpp"
 #include "tetpress/quality.hpp"
@@ -14,75 +17,210 @@
 namespace tetpress {
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+using PairKey = std::pair<int32_t, int32_t>;
+
+PairKey key_of(const RegionPair& regions) {
+  return {std::min(regions.from, regions.to), std::max(regions.from, regions.to)};
+}
+
+// A sample's distance to every target triangle ("all") and to the target triangles of the
+// source triangle's own region pair ("own"; +inf when the target has none of that pair).
+struct TwoDistances {
+  double all = 0.0;
+  double own = 0.0;
+};
+
+// Distances to one side's triangles. The search over every triangle runs on a copy labelled
+// as one pair (nearest_between needs no side decision, nearest() may consult the winding
+// numbers on the surface); its nearest triangle tells whether the own pair's distance is the
+// same, else a second search restricted to the pair answers.
+class Target {
+ public:
+  Target(const BoundaryModel& model, const std::vector<PairKey>& pairs)
+      : labelled_(model), unlabelled_(relabelled(model)), pair_(model.triangles.size()), has_pair_(pairs.size(), false) {
+    for (std::size_t t = 0; t < model.triangles.size(); ++t) {
+      const PairKey key = key_of(model.triangle_regions[t]);
+      pair_[t] = static_cast<int32_t>(std::lower_bound(pairs.begin(), pairs.end(), key) - pairs.begin());
+      has_pair_[static_cast<std::size_t>(pair_[t])] = true;
+    }
+  }
+  bool has_pair(int32_t pair) const { return has_pair_[static_cast<std::size_t>(pair)]; }
+
+  TwoDistances distances(const Vec3& p, int32_t pair, const PairKey& key) const {
+    const NearestResult any = unlabelled_.nearest_between(p, 0, 1);
+    TwoDistances d{any.distance, kInf};
+    if (any.triangle >= 0 && pair_[static_cast<std::size_t>(any.triangle)] == pair)
+      d.own = any.distance;
+    else if (has_pair(pair))
+      d.own = labelled_.nearest_between(p, key.first, key.second).distance;
+    return d;
+  }
+
+ private:
+  static BoundaryModel relabelled(const BoundaryModel& model) {
+    BoundaryModel copy;
+    copy.vertices = model.vertices;
+    copy.triangles = model.triangles;
+    copy.triangle_regions.assign(model.triangles.size(), RegionPair{1, 0});
+    copy.source = model.source;
+    return copy;
+  }
+  BoundaryDistance labelled_;
+  BoundaryDistance unlabelled_;
+  std::vector<int32_t> pair_;  // per triangle, index into the pairs
+  std::vector<bool> has_pair_;
+};
+
 // Distances from the samples of one triangle on an n-division barycentric grid.
 struct TriangleSamples {
-  double max = 0.0;
-  double mean = 0.0;
+  double max_all = 0.0;
+  double mean_all = 0.0;
+  double max_own = 0.0;
+  double mean_own = 0.0;
   int64_t count = 0;
 };
 
-TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, int n, const BoundaryDistance& target) {
+template <class DistancesTo>
+TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, int n, const DistancesTo& distances_to) {
   TriangleSamples samples;
-  double sum = 0.0;
+  double sum_all = 0.0;
+  double sum_own = 0.0;
   for (int i = 0; i <= n; ++i) {
     for (int j = 0; i + j <= n; ++j) {
       const Vec3 p = a + (static_cast<double>(i) / n) * (b - a) + (static_cast<double>(j) / n) * (c - a);
-      const double d = target.nearest(p).distance;
-      samples.max = std::max(samples.max, d);
-      sum += d;
+      const TwoDistances d = distances_to(p);
+      samples.max_all = std::max(samples.max_all, d.all);
+      samples.max_own = std::max(samples.max_own, d.own);
+      sum_all += d.all;
+      sum_own += d.own;
       ++samples.count;
     }
   }
-  samples.mean = sum / static_cast<double>(samples.count);
+  samples.mean_all = sum_all / static_cast<double>(samples.count);
+  samples.mean_own = sum_own / static_cast<double>(samples.count);
   return samples;
 }
 
+int64_t grid_points(int64_t n) { return (n + 1) * (n + 2) / 2; }
+
+// One direction: every source triangle to the whole target and to the target's triangles of
+// its own pair.
+struct OneSidedResult {
+  OneSidedDistance all;
+  std::vector<OneSidedDistance> per_pair;  // indexed like the pairs; +inf where unmeasured
+};
+
 // Samples every triangle of `source` on a barycentric grid (sub-edge <= spacing) and measures
-// the distances to `target`. Then, as tetquality does, triangles whose samples could hide a
-// larger distance (their max + sub-edge / sqrt 3 exceeds the global max by more than
-// `tolerance`: the distance is 1-Lipschitz) are sampled again twice as finely, a few rounds.
-OneSidedDistance sample_distances(const BoundaryModel& source, const BoundaryDistance& target, double spacing,
-                                  double tolerance) {
+// both distances to `target`. Then, as tetquality does, triangles whose samples could hide a
+// larger distance (their max + sub-edge / sqrt 3 exceeds the max found -- overall, or of their
+// pair -- by more than `tolerance`: the distance is 1-Lipschitz) are sampled again twice as
+// finely, a few rounds, the largest excess first, within a budget of `refinement_budget`
+// times the initial sample count for each of the two maxima.
+OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<PairKey>& pairs, const Target& target,
+                                double spacing, double tolerance, double refinement_budget) {
   const std::size_t count = source.triangles.size();
+  const std::size_t npairs = pairs.size();
+  std::vector<int32_t> pair_of(count);
+  for (std::size_t t = 0; t < count; ++t)
+    pair_of[t] = static_cast<int32_t>(std::lower_bound(pairs.begin(), pairs.end(), key_of(source.triangle_regions[t])) -
+                                      pairs.begin());
   std::vector<int> divisions(count);
   std::vector<double> sub_edge(count);
   std::vector<TriangleSamples> samples(count);
   std::vector<double> area(count);
-  const auto corner = [&](std::size_t t, int k) { return source.vertices[static_cast<std::size_t>(source.triangles[t][static_cast<std::size_t>(k)])]; };
+  const auto corner = [&](std::size_t t, int k) {
+    return source.vertices[static_cast<std::size_t>(source.triangles[t][static_cast<std::size_t>(k)])];
+  };
+  const auto measure = [&](std::size_t t) {
+    const int32_t pair = pair_of[t];
+    const PairKey& key = pairs[static_cast<std::size_t>(pair)];
+    samples[t] = sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), divisions[t],
+                                 [&](const Vec3& p) { return target.distances(p, pair, key); });
+  };
   tbb::parallel_for(std::size_t{0}, count, [&](std::size_t t) {
     const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
     const double longest = std::max({norm(b - a), norm(c - b), norm(a - c)});
     divisions[t] = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
     sub_edge[t] = longest / divisions[t];
     area[t] = 0.5 * norm(triangle_area_vector(a, b, c));
-    samples[t] = sample_triangle(a, b, c, divisions[t], target);
+    measure(t);
   });
-  double global_max = 0.0;
-  for (const TriangleSamples& s : samples) global_max = std::max(global_max, s.max);
+  double max_all = 0.0;
+  std::vector<double> max_own(npairs, 0.0);
+  int64_t initial_samples = 0;
+  const auto update_maxima = [&](std::size_t t) {
+    max_all = std::max(max_all, samples[t].max_all);
+    double& own = max_own[static_cast<std::size_t>(pair_of[t])];
+    own = std::max(own, samples[t].max_own);
+  };
+  for (std::size_t t = 0; t < count; ++t) {
+    update_maxima(t);
+    initial_samples += samples[t].count;
+  }
+  const auto initial_budget = static_cast<int64_t>(refinement_budget * static_cast<double>(initial_samples));
+  int64_t budget_all = initial_budget;
+  int64_t budget_own = initial_budget;
   constexpr int kRefinementRounds = 4;
   for (int round = 0; round < kRefinementRounds; ++round) {
-    std::vector<std::size_t> suspects;
-    for (std::size_t t = 0; t < count; ++t)
-      if (samples[t].max + sub_edge[t] / std::sqrt(3.0) > global_max + tolerance) suspects.push_back(t);
-    if (suspects.empty()) break;
-    tbb::parallel_for(std::size_t{0}, suspects.size(), [&](std::size_t i) {
-      const std::size_t t = suspects[i];
+    // (excess, triangle), first those that could raise the overall max, then the others.
+    std::vector<std::pair<double, std::size_t>> for_all;
+    std::vector<std::pair<double, std::size_t>> for_own;
+    for (std::size_t t = 0; t < count; ++t) {
+      const double cover = sub_edge[t] / std::sqrt(3.0);
+      const double excess_all = samples[t].max_all + cover - max_all;
+      const double pair_max = max_own[static_cast<std::size_t>(pair_of[t])];
+      const double excess_own = std::isfinite(samples[t].max_own) ? samples[t].max_own + cover - pair_max : 0.0;
+      if (excess_all > tolerance)
+        for_all.emplace_back(excess_all, t);
+      else if (excess_own > tolerance)
+        for_own.emplace_back(excess_own, t);
+    }
+    std::vector<std::size_t> chosen;
+    for (auto* suspects : {&for_all, &for_own}) {
+      int64_t& budget = suspects == &for_all ? budget_all : budget_own;
+      std::sort(suspects->begin(), suspects->end(), [](const auto& x, const auto& y) {
+        return x.first != y.first ? x.first > y.first : x.second < y.second;
+      });
+      for (const auto& [excess, t] : *suspects) {
+        const int64_t cost = grid_points(2 * static_cast<int64_t>(divisions[t]));
+        if (cost > budget) break;
+        budget -= cost;
+        chosen.push_back(t);
+      }
+    }
+    if (chosen.empty()) break;
+    tbb::parallel_for(std::size_t{0}, chosen.size(), [&](std::size_t i) {
+      const std::size_t t = chosen[i];
       divisions[t] *= 2;
       sub_edge[t] *= 0.5;
-      samples[t] = sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), divisions[t], target);
+      measure(t);
     });
-    for (const std::size_t t : suspects) global_max = std::max(global_max, samples[t].max);
+    for (const std::size_t t : chosen) update_maxima(t);
   }
-  OneSidedDistance result;
+
+  OneSidedResult result;
+  result.per_pair.assign(npairs, OneSidedDistance{});
+  std::vector<double> weighted_own(npairs, 0.0);
+  std::vector<double> area_own(npairs, 0.0);
   double weighted = 0.0;
   double total_area = 0.0;
   for (std::size_t t = 0; t < count; ++t) {
-    result.samples += samples[t].count;
-    weighted += area[t] * samples[t].mean;
+    const auto pair = static_cast<std::size_t>(pair_of[t]);
+    result.all.samples += samples[t].count;
+    result.per_pair[pair].samples += samples[t].count;
+    weighted += area[t] * samples[t].mean_all;
     total_area += area[t];
+    weighted_own[pair] += area[t] * samples[t].mean_own;
+    area_own[pair] += area[t];
   }
-  result.max = global_max;
-  result.mean = total_area > 0.0 ? weighted / total_area : 0.0;
+  result.all.max = max_all;
+  result.all.mean = total_area > 0.0 ? weighted / total_area : 0.0;
+  for (std::size_t k = 0; k < npairs; ++k) {
+    result.per_pair[k].max = max_own[k];
+    result.per_pair[k].mean = area_own[k] > 0.0 ? weighted_own[k] / area_own[k] : 0.0;
+  }
   return result;
 }
 
@@ -101,18 +239,57 @@ BoundaryModel boundary_of(const TetMesh& mesh) {
 
 }  // namespace
 
-Fidelity measure_fidelity(const BoundaryModel& input, const TetMesh& mesh, const FidelityParams& params) {
-  Fidelity fidelity;
-  fidelity.diagonal = bounding_box(input).diagonal();
-  const double spacing = params.spacing_fraction * fidelity.diagonal;
+FidelityReport measure_fidelity_report(const BoundaryModel& input, const TetMesh& mesh,
+                                       const FidelityParams& params) {
+  FidelityReport report;
+  report.global.diagonal = bounding_box(input).diagonal();
   const BoundaryModel surface = boundary_of(mesh);
-  if (surface.triangles.empty() || input.triangles.empty()) return fidelity;
-  const BoundaryDistance to_input(input);
-  const BoundaryDistance to_mesh(surface);
-  const double tolerance = params.tolerance_fraction * fidelity.diagonal;
-  fidelity.mesh_to_input = sample_distances(surface, to_input, spacing, tolerance);
-  fidelity.input_to_mesh = sample_distances(input, to_mesh, spacing, tolerance);
-  return fidelity;
+  // The pairs of either side, sorted, and their counts.
+  std::vector<PairKey> pairs;
+  for (const RegionPair& regions : surface.triangle_regions) pairs.push_back(key_of(regions));
+  for (const RegionPair& regions : input.triangle_regions) pairs.push_back(key_of(regions));
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  report.pairs.resize(pairs.size());
+  const auto index_of = [&](const RegionPair& regions) {
+    return static_cast<std::size_t>(std::lower_bound(pairs.begin(), pairs.end(), key_of(regions)) - pairs.begin());
+  };
+  for (std::size_t k = 0; k < pairs.size(); ++k) std::tie(report.pairs[k].a, report.pairs[k].b) = pairs[k];
+  for (const RegionPair& regions : surface.triangle_regions) ++report.pairs[index_of(regions)].mesh_faces;
+  for (const RegionPair& regions : input.triangle_regions) ++report.pairs[index_of(regions)].input_triangles;
+  for (PairFidelity& pair : report.pairs) {
+    pair.mesh_to_input = {kInf, kInf, 0};
+    pair.input_to_mesh = {kInf, kInf, 0};
+  }
+  if (surface.triangles.empty() || input.triangles.empty()) return report;
+
+  const double diagonal = report.global.diagonal;
+  const double spacing = params.spacing_fraction * diagonal;
+  const double tolerance = params.tolerance_fraction * diagonal;
+  const Target to_input(input, pairs);
+  const Target to_mesh(surface, pairs);
+  const OneSidedResult mesh_to_input =
+      sample_distances(surface, pairs, to_input, spacing, tolerance, params.refinement_budget);
+  const OneSidedResult input_to_mesh =
+      sample_distances(input, pairs, to_mesh, spacing, tolerance, params.refinement_budget);
+  report.global.mesh_to_input = mesh_to_input.all;
+  report.global.input_to_mesh = input_to_mesh.all;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    PairFidelity& pair = report.pairs[k];
+    if (!pair.measured()) continue;
+    pair.mesh_to_input = mesh_to_input.per_pair[k];
+    pair.input_to_mesh = input_to_mesh.per_pair[k];
+  }
+  return report;
+}
+
+Fidelity measure_fidelity(const BoundaryModel& input, const TetMesh& mesh, const FidelityParams& params) {
+  return measure_fidelity_report(input, mesh, params).global;
+}
+
+std::vector<PairFidelity> measure_interface_fidelity(const BoundaryModel& input, const TetMesh& mesh,
+                                                     const FidelityParams& params) {
+  return measure_fidelity_report(input, mesh, params).pairs;
 }
 
 }  // namespace tetpress

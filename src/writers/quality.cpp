@@ -82,6 +82,9 @@ struct RegionPartial {
   int64_t tets = 0;
   double volume = 0.0;
   double min_dihedral = std::numeric_limits<double>::infinity();
+  double max_dihedral = -std::numeric_limits<double>::infinity();
+  double rr_min = std::numeric_limits<double>::infinity();
+  double rr_sum = 0.0;
 };
 
 struct Partial {
@@ -163,6 +166,9 @@ QualitySummary summarize_quality(const TetMesh& mesh) {
       ++rp->tets;
       rp->volume += vol;
       rp->min_dihedral = std::min(rp->min_dihedral, q.min_dihedral_deg);
+      rp->max_dihedral = std::max(rp->max_dihedral, q.max_dihedral_deg);
+      rp->rr_min = std::min(rp->rr_min, q.radius_ratio);
+      rp->rr_sum += q.radius_ratio;
     }
   });
 
@@ -195,6 +201,9 @@ QualitySummary summarize_quality(const TetMesh& mesh) {
       acc.tets += rq.tets;
       acc.volume += rq.volume;
       acc.min_dihedral = std::min(acc.min_dihedral, rq.min_dihedral);
+      acc.max_dihedral = std::max(acc.max_dihedral, rq.max_dihedral);
+      acc.rr_min = std::min(acc.rr_min, rq.rr_min);
+      acc.rr_sum += rq.rr_sum;
     }
   }
   if (nt > 0) {
@@ -207,7 +216,8 @@ QualitySummary summarize_quality(const TetMesh& mesh) {
   }
   s.total_volume = total.vol_sum;
   for (const auto& [region, rq] : total.regions) {
-    s.regions.push_back({region, rq.tets, rq.volume, rq.min_dihedral});
+    s.regions.push_back({region, rq.tets, rq.volume, rq.min_dihedral, rq.max_dihedral, rq.rr_min,
+                         rq.rr_sum / static_cast<double>(rq.tets)});
   }
   return s;
 }
