@@ -197,6 +197,25 @@ nlohmann::json interfaces_json(const std::vector<PairFidelity>& pairs, const Bou
   return out;
 }
 
+// The multi-region labelling (DESIGN §5) and where the marked vertices were aimed; null for
+// a single region, whose d-mesh section says it all.
+nlohmann::json regions_stage_json(const PipelineStats& stats) {
+  if (!stats.multi_region) return nullptr;
+  const RegionLabelStats& labels = stats.labels;
+  return {{"enveloped", labels.enveloped},
+          {"tets_labelled_by_centroid", labels.centroid_labelled},
+          {"interface_vertices", labels.interface_vertices},
+          {"junction_vertices", labels.junction_vertices},
+          {"internal_edges_bisected", labels.edges_bisected},
+          {"four_marked_tets_relabelled", labels.relabelled_four_marked},
+          {"four_marked_tets_vertex_unmarked", labels.unmarked_four_marked},
+          {"boundary_distance_queries", labels.boundary_distance_queries},
+          {"interface_targets", stats.interface_targets},
+          {"junction_targets", stats.junction_targets},
+          {"junction_point_targets", stats.junction_point_targets},
+          {"target_fallbacks", stats.target_fallbacks}};
+}
+
 // 1234567 -> "1,234,567".
 std::string with_thousands(int64_t value) {
   std::string digits = std::to_string(value < 0 ? -value : value);
@@ -290,6 +309,7 @@ int run_mesh(const MeshCommandOptions& options) {
           {"tets", stats.dmesh.tets},
           {"enveloped", stats.dmesh.enveloped},
           {"marked", stats.dmesh.marked}}},
+        {"regions", regions_stage_json(stats)},
         {"compress",
          {{"steps", stats.compress_steps},
           {"marked", stats.marked},
@@ -343,6 +363,13 @@ int run_mesh(const MeshCommandOptions& options) {
                                100.0 * (quality.total_volume / input_volume(check) - 1.0));
     // Per region and the worst interface, only for several regions (else the lines above say it).
     const std::vector<RegionRow> rows = region_rows(quality, check);
+    if (result.stats.multi_region)
+      std::cerr << fmt::format("tetpress: marked vertices aimed at an interface {}, a junction curve {}, a junction "
+                               "point {}, the nearest interface among their labels (fallback) {}\n",
+                               with_thousands(result.stats.interface_targets),
+                               with_thousands(result.stats.junction_targets),
+                               with_thousands(result.stats.junction_point_targets),
+                               with_thousands(result.stats.target_fallbacks));
     if (rows.size() > 1) {
       for (const RegionRow& row : rows) {
         const std::string volume =

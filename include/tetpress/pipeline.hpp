@@ -69,7 +69,8 @@ struct PipelineStats {
   bool multi_region = false;
   RegionLabelStats labels;
   int64_t interface_targets = 0;  // marked vertices aimed at the interface of their two labels
-  int64_t junction_targets = 0;   // marked vertices aimed at the junction of their 3+ labels
+  int64_t junction_targets = 0;   // marked vertices aimed at the junction curve of their 3+ labels
+  int64_t junction_point_targets = 0;  // 4+ labels, aimed at a point where 4+ of them meet
   int64_t target_fallbacks = 0;   // marked vertices whose labels meet nowhere in the input:
                                   // aimed at the nearest of the interfaces among their labels
   std::vector<StageTiming> timings;
@@ -91,8 +92,9 @@ struct PipelineResult {
 // model's outer boundary (the triangles with the exterior on one side); with one region every
 // kept tet is in it; with several, label_regions (dmesh.hpp) gives each tet its region and
 // marks the vertices of the delimiting surfaces. The compression then pushes each marked
-// vertex onto the input surface between its labels: the r|s interface for two, the junction
-// curve for three or more (junction_curves.hpp), else the nearest interface among them.
+// vertex onto the input surface between its labels: the r|s interface for two, the nearest
+// junction point for four or more where four or more of them meet, else the junction curve
+// for three or more (junction_curves.hpp), else the nearest interface among them.
 // Throws InvalidInput for unusable options, MeshingFailed when a stage cannot produce a
 // valid mesh.
 PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& options,

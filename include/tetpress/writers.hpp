@@ -44,8 +44,8 @@ struct WriteOptions {
 // ones), an unknown msh_version, or an inconsistent mesh.
 void write_tet_mesh(const std::filesystem::path& path, const TetMesh& mesh, const WriteOptions& options = {});
 
-// The name of the surface patch between labels a and b as written to the files ("a|b"
-// from region_names; "region N" for an unnamed label, "exterior" for 0).
+// The name of the surface patch between labels a and b as written to the files ("x|y" from
+// region_names, the lower id first; "region N" for an unnamed label, "exterior" for 0).
 std::string region_name(const TetMesh& mesh, int32_t region);
 std::string patch_name(const TetMesh& mesh, const FacePatch& patch);
 

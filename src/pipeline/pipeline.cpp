@@ -152,9 +152,10 @@ class RegionTargets {
     pairs_.erase(std::unique(pairs_.begin(), pairs_.end()), pairs_.end());
   }
 
-  enum class Kind { interface, junction, fallback };
+  enum class Kind { interface, junction, junction_point, fallback };
   Kind kind(uint64_t mask) const {
     if (std::popcount(mask) == 2) return has_pair(mask) ? Kind::interface : Kind::fallback;
+    if (has_junction_point(mask)) return Kind::junction_point;
     for (const RegionMask set : junctions_.region_sets())
       if ((set & ~mask) == 0) return Kind::junction;
     return Kind::fallback;
@@ -166,6 +167,10 @@ class RegionTargets {
       const int32_t a = std::countr_zero(mask), b = 63 - std::countl_zero(mask);
       const NearestResult r = distance_.nearest_between(p, a, b);
       return {r.closest, r.region == b ? -r.distance : r.distance, false};
+    }
+    if (has_junction_point(mask)) {  // four or more labels where four or more regions meet
+      const JunctionPointNearest j = junctions_.nearest_point(p, mask);
+      return {j.closest, j.distance, true};
     }
     if (std::popcount(mask) >= 3) {
       const JunctionNearest j = junctions_.nearest(p, mask);
@@ -187,6 +192,12 @@ class RegionTargets {
 
  private:
   bool has_pair(uint64_t mask) const { return std::binary_search(pairs_.begin(), pairs_.end(), mask); }
+  bool has_junction_point(uint64_t mask) const {
+    if (std::popcount(mask) < 4) return false;
+    for (const RegionMask set : junctions_.point_region_sets())
+      if ((set & ~mask) == 0) return true;
+    return false;
+  }
   const BoundaryDistance& distance_;
   JunctionCurves junctions_;
   std::vector<uint64_t> labels_;
@@ -319,6 +330,7 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
       switch (targets->kind(labels.vertex_labels[v])) {
         case RegionTargets::Kind::interface: ++stats.interface_targets; break;
         case RegionTargets::Kind::junction: ++stats.junction_targets; break;
+        case RegionTargets::Kind::junction_point: ++stats.junction_point_targets; break;
         case RegionTargets::Kind::fallback: ++stats.target_fallbacks; break;
       }
     }

@@ -45,7 +45,9 @@ std::string region_name(const TetMesh& mesh, int32_t region) {
 }
 
 std::string patch_name(const TetMesh& mesh, const FacePatch& patch) {
-  return region_name(mesh, patch.a) + "|" + region_name(mesh, patch.b);
+  // Lower id first, as the shared models name their pairs ("exterior|salt"); the triangles
+  // themselves stay oriented out of patch.a.
+  return region_name(mesh, std::min(patch.a, patch.b)) + "|" + region_name(mesh, std::max(patch.a, patch.b));
 }
 
 namespace {

@@ -17,3 +17,15 @@ gtest_discover_tests(test_mesh_models TEST_FILTER "*MeshModelsFine*" TEST_SUFFIX
 # The report's per-region quality and per-interface fidelity, judged by tetquality.
 tetpress_test(report_regions SOURCES test_report_regions.cpp DEPS nlohmann_json::nlohmann_json LABELS regression)
 add_dependencies(test_report_regions tetpress)
+
+# Every multi-region shared model from both input forms, judged by tetquality, Gmsh and
+# meshio (the ~1M-tet cases of the two smaller models carry the label "slow").
+add_executable(test_mesh_multi test_mesh_multi.cpp)
+target_include_directories(test_mesh_multi PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(test_mesh_multi PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main tetpress_flags)
+target_compile_definitions(test_mesh_multi PRIVATE TETPRESS_DATA_DIR="${TETPRESS_DATA_DIR}"
+  TETPRESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TETPRESS_BINARY="$<TARGET_FILE:tetpress>"
+  TETPRESS_TETQUALITY="${PROJECT_SOURCE_DIR}/../shared/tools/tetquality")
+add_dependencies(test_mesh_multi tetpress)
+gtest_discover_tests(test_mesh_multi TEST_FILTER "-*MeshMultiFine*" PROPERTIES LABELS regression TIMEOUT 900)
+gtest_discover_tests(test_mesh_multi TEST_FILTER "*MeshMultiFine*" TEST_SUFFIX ".slow" PROPERTIES LABELS slow TIMEOUT 1800)

@@ -166,9 +166,9 @@ void check_all_formats(const TetMesh& mesh, const fs::path& dir) {
       const json& names = mi["physical_names"];
       EXPECT_EQ(names["left"], json::array({1, 3}));
       EXPECT_EQ(names["region 2"], json::array({2, 3}));
-      EXPECT_EQ(names["left|exterior"], json::array({1, 2}));
-      EXPECT_EQ(names["region 2|exterior"], json::array({2, 2}));
-      EXPECT_EQ(names["region 2|left"], json::array({3, 2}));
+      EXPECT_EQ(names["exterior|left"], json::array({1, 2}));
+      EXPECT_EQ(names["exterior|region 2"], json::array({2, 2}));
+      EXPECT_EQ(names["left|region 2"], json::array({3, 2}));
     }
     if (c.file == "m.vtu") {
       EXPECT_EQ(mi["cell_data"]["region"], "int32");

@@ -1,0 +1,164 @@
+// Every multi-region shared model meshed end to end from both of its forms (MSH 4.1 and the
+// patch manifest, which must give the same file) and judged by ../shared/tools/tetquality,
+// Gmsh and meshio: regions, volumes, validity, conformity, per-interface fidelity, angles.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "support/run_cli.hpp"
+
+namespace tetpress::testing {
+namespace {
+
+const std::string data_dir = TETPRESS_DATA_DIR;
+
+struct MultiCase {
+  std::string model;
+  std::string edge_length;
+};
+void PrintTo(const MultiCase& c, std::ostream* os) { *os << c.model << " -e " << c.edge_length; }
+
+// The last line of the read-back script's output (Gmsh may print on stdout before it).
+nlohmann::json last_json_line(const std::string& out) {
+  const std::size_t end = out.find_last_not_of('\n');
+  const std::size_t start = out.rfind('\n', end);
+  return nlohmann::json::parse(out.substr(start == std::string::npos ? 0 : start + 1));
+}
+
+void mesh_and_judge(const MultiCase& c) {
+  const ScratchDir dir("multi");
+  const std::string folder = data_dir + "/multi/" + c.model + "/";
+  const auto out = dir.file("mesh.msh");
+  const auto report_path = dir.file("report.json");
+  const ProcessResult run = run_tetpress(
+      {folder + c.model + ".msh", "-o", out.string(), "-e", c.edge_length, "--report", report_path.string(), "-q"});
+  ASSERT_EQ(run.exit_status, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(report_path));
+  const double finest_edge = report["options"]["finest_edge_length"].get<double>();
+
+  // The other form of the same model gives the same bytes.
+  const auto from_manifest = dir.file("manifest.msh");
+  const ProcessResult run_manifest =
+      run_tetpress({folder + "multi.json", "-o", from_manifest.string(), "-e", c.edge_length, "-q"});
+  ASSERT_EQ(run_manifest.exit_status, 0) << run_manifest.err;
+  EXPECT_TRUE(slurp(out) == slurp(from_manifest)) << "the MSH and manifest forms gave different meshes";
+
+  // The evaluator, with the patches as the reference.
+  const nlohmann::json manifest = nlohmann::json::parse(slurp(folder + "multi.json"));
+  std::vector<std::string> args = {out.string()};
+  for (const nlohmann::json& patch : manifest["patches"]) {
+    args.push_back("--surface");
+    args.push_back(folder + patch["file"].get<std::string>());
+  }
+  const ProcessResult judged = run_process(TETPRESS_TETQUALITY, args);
+  ASSERT_EQ(judged.exit_status, 0) << judged.err;
+  const nlohmann::json q = nlohmann::json::parse(judged.out);
+
+  // Valid and conforming (across the interfaces too: a face is shared by at most two tets).
+  EXPECT_EQ(q["n_inverted"], 0);
+  EXPECT_EQ(q["n_zero_volume"], 0);
+  EXPECT_EQ(q["n_folded_faces"], 0);
+  EXPECT_EQ(q["n_faces_shared_by_more_than_two_tets"], 0);
+  EXPECT_EQ(q["n_duplicate_tets"], 0);
+  EXPECT_EQ(q["n_unreferenced_vertices"], 0);
+  EXPECT_EQ(q["n_exterior_boundary_edges_not_shared_by_two_faces"], 0);
+  // Quality floor (DESIGN §10).
+  EXPECT_GE(q["min_dihedral_deg"].get<double>(), 10.0);
+  EXPECT_LE(q["max_dihedral_deg"].get<double>(), 160.0);
+  // Boundary within the finest edge of the input, overall (the evaluator) ...
+  EXPECT_LE(q["distance"]["hausdorff"].get<double>(), finest_edge);
+  const double hausdorff = q["distance"]["hausdorff"].get<double>();
+  EXPECT_NEAR(report["fidelity"]["hausdorff"].get<double>(), hausdorff, 0.05 * hausdorff);
+  // ... and per region pair: every pair of the input is in the mesh and the other way round
+  // (a face between two regions lies on their interface), each within the finest edge.
+  for (const nlohmann::json& pair : report["fidelity"]["interfaces"]) {
+    const std::string name = pair["names"][0].get<std::string>() + "|" + pair["names"][1].get<std::string>();
+    EXPECT_GT(pair["mesh_faces"].get<int64_t>(), 0) << name;
+    EXPECT_GT(pair["input_triangles"].get<int64_t>(), 0) << name;
+    ASSERT_FALSE(pair["hausdorff"].is_null()) << name;
+    EXPECT_LE(pair["hausdorff"].get<double>(), finest_edge) << name;
+  }
+
+  // Every region present, with its volume within 1% of the input's; the report agrees with
+  // the evaluator region by region.
+  const nlohmann::json& regions = report["quality"]["regions"];
+  ASSERT_EQ(regions.size(), manifest["regions"].size() - (manifest["regions"].contains("0") ? 1 : 0));
+  double input_total = 0.0;
+  for (const nlohmann::json& region : regions) {
+    const std::string id = std::to_string(region["id"].get<int>());
+    ASSERT_TRUE(manifest["regions"].contains(id)) << id;
+    EXPECT_EQ(region["name"], manifest["regions"][id]) << id;
+    ASSERT_TRUE(q["regions"].contains(id)) << "region " << id << " missing from the mesh";
+    EXPECT_EQ(region["tets"], q["regions"][id]) << id;
+    const double volume = q["region_volumes"][id].get<double>();
+    const double input_volume = region["input_volume"].get<double>();
+    input_total += input_volume;
+    EXPECT_NEAR(volume, input_volume, 0.01 * input_volume) << region["name"];
+    EXPECT_NEAR(region["volume"].get<double>(), volume, 1e-9 * volume) << id;
+    EXPECT_NEAR(region["min_dihedral_deg"].get<double>(), q["region_min_dihedral_deg"][id].get<double>(), 0.01) << id;
+  }
+  EXPECT_NEAR(q["total_volume"].get<double>(), input_total, 0.01 * input_total);
+  EXPECT_NEAR(report["fidelity"]["volume_input"].get<double>(), input_total, 1e-9 * input_total);
+  EXPECT_EQ(report["quality"]["tets"], q["n_tets"]);
+  EXPECT_NEAR(report["quality"]["min_dihedral_deg"].get<double>(), q["min_dihedral_deg"].get<double>(), 0.01);
+  EXPECT_NEAR(report["quality"]["max_dihedral_deg"].get<double>(), q["max_dihedral_deg"].get<double>(), 0.01);
+  // How the marked vertices were aimed (fallbacks are counted, not hidden).
+  const nlohmann::json& stage = report["regions"];
+  ASSERT_TRUE(stage.is_object());
+  EXPECT_GT(stage["interface_targets"].get<int64_t>(), 0);
+  EXPECT_EQ(stage["interface_targets"].get<int64_t>() + stage["junction_targets"].get<int64_t>() +
+                stage["junction_point_targets"].get<int64_t>() + stage["target_fallbacks"].get<int64_t>(),
+            stage["interface_vertices"].get<int64_t>() + stage["junction_vertices"].get<int64_t>());
+
+  // Gmsh opens it with one named volume group per region; meshio reads the same labels.
+  const ProcessResult read = run_process("/usr/bin/python3", {TETPRESS_SOURCE_DIR "/tests/cli/read_regions.py", out.string()});
+  ASSERT_EQ(read.exit_status, 0) << read.err;
+  const nlohmann::json back = last_json_line(read.out);
+  const nlohmann::json& groups = back["gmsh"]["volume_groups"];
+  EXPECT_EQ(groups.size(), regions.size());
+  for (const nlohmann::json& region : regions) {
+    const std::string id = std::to_string(region["id"].get<int>());
+    ASSERT_TRUE(groups.contains(id)) << id;
+    EXPECT_EQ(groups[id]["name"], region["name"]) << id;
+    EXPECT_EQ(groups[id]["tets"], region["tets"]) << id;
+    EXPECT_EQ(back["meshio"][id], region["tets"]) << id;
+  }
+  std::set<std::string> input_pair_names;
+  for (const nlohmann::json& pair : report["fidelity"]["interfaces"])
+    input_pair_names.insert(pair["names"][0].get<std::string>() + "|" + pair["names"][1].get<std::string>());
+  const std::vector<std::string> surface_names = back["gmsh"]["surface_group_names"];
+  EXPECT_EQ(std::set<std::string>(surface_names.begin(), surface_names.end()), input_pair_names);
+
+  std::cout << c.model << " -e " << c.edge_length << ": " << q["n_tets"] << " tets, dihedral "
+            << q["min_dihedral_deg"] << " .. " << q["max_dihedral_deg"] << ", Hausdorff/edge "
+            << hausdorff / finest_edge << ", " << report["total_seconds"] << " s\n";
+}
+
+class MeshMulti : public ::testing::TestWithParam<MultiCase> {};
+TEST_P(MeshMulti, MeetsTheFloorsOfTheProject) { mesh_and_judge(GetParam()); }
+
+const auto case_name = [](const auto& param) { return param.param.model; };
+
+INSTANTIATE_TEST_SUITE_P(OnePercent, MeshMulti,
+                         ::testing::Values(MultiCase{"boxes_sphere", "1%"}, MultiCase{"nested_spheres", "1%"},
+                                           MultiCase{"cgal_complex", "1%"}, MultiCase{"saltdome", "1%"}),
+                         case_name);
+
+// About a million tets each (cgal_complex and saltdome are there at 1% already): run with
+// `ctest -L slow`.
+class MeshMultiFine : public ::testing::TestWithParam<MultiCase> {};
+TEST_P(MeshMultiFine, MeetsTheFloorsOfTheProject) { mesh_and_judge(GetParam()); }
+
+INSTANTIATE_TEST_SUITE_P(AboutAMillionTets, MeshMultiFine,
+                         ::testing::Values(MultiCase{"boxes_sphere", "0.75%"}, MultiCase{"nested_spheres", "0.85%"}),
+                         case_name);
+
+}  // namespace
+}  // namespace tetpress::testing

@@ -1,0 +1,217 @@
+// label_regions on two unit cubes sharing the face x = 1 (regions 1 and 2) in a BMT grid:
+// labels on the right side, marks on the interface, no four-marked tet, thread determinism.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "dmesh/dmesh_support.hpp"
+#include "tetpress/bmt.hpp"
+#include "tetpress/dmesh.hpp"
+#include "tetpress/errors.hpp"
+
+namespace tetpress {
+namespace {
+
+using dmesh_test::box_phi;
+
+const Box3 kUnion{{0, 0, 0}, {2, 1, 1}};
+const Box3 kLeft{{0, 0, 0}, {1, 1, 1}};   // region 1
+const Box3 kRight{{1, 0, 0}, {2, 1, 1}};  // region 2
+
+double union_phi(const Vec3& p) { return box_phi(p, kUnion); }
+
+// The region of p and its distance to the nearest input triangle (the union's six faces and
+// the interface square x = 1).
+RegionSample two_cubes_sample(const Vec3& p) {
+  const double phi = union_phi(p);
+  if (phi >= 0.0) return {0, phi};
+  return {p.x < 1.0 ? 1 : 2, std::min(-phi, std::abs(p.x - 1.0))};
+}
+
+double two_cubes_boundary_distance(const Vec3& p, int32_t region) {
+  return std::abs(box_phi(p, region == 1 ? kLeft : kRight));
+}
+
+struct Labelled {
+  DMesh dmesh;
+  RegionLabels labels;
+};
+
+Labelled label_two_cubes(int max_level) {
+  const BmtGrid grid = build_bmt(Box3{{-0.3, -0.3, -0.3}, {2.3, 1.3, 1.3}}, BmtParams{0.0, max_level, 0},
+                                 [](const Vec3& c, double r) {
+                                   return std::abs(union_phi(c)) <= r || std::abs(c.x - 1.0) <= r;
+                                 });
+  Labelled out;
+  out.dmesh = build_dmesh(extract_bmt_mesh(grid), union_phi);
+  out.labels = label_regions(out.dmesh, two_cubes_sample, two_cubes_boundary_distance);
+  return out;
+}
+
+// Per vertex, its longest incident edge.
+std::vector<double> longest_incident_edge(const TetMesh& mesh) {
+  std::vector<double> h(mesh.vertices.size(), 0.0);
+  for (const Tet& t : mesh.tets)
+    for (const int32_t a : t)
+      for (const int32_t b : t) {
+        const auto i = static_cast<std::size_t>(a);
+        h[i] = std::max(h[i], norm(mesh.vertices[i] - mesh.vertices[static_cast<std::size_t>(b)]));
+      }
+  return h;
+}
+
+TEST(LabelRegions, TwoCubesAreLabelledAndTheirInterfaceMarked) {
+  const Labelled run = label_two_cubes(12);
+  const TetMesh& mesh = run.dmesh.mesh;
+  const std::size_t nv = mesh.vertices.size();
+  ASSERT_EQ(mesh.tet_region.size(), mesh.tets.size());
+  ASSERT_EQ(run.labels.vertex_labels.size(), nv);
+  ASSERT_EQ(run.dmesh.marked.size(), nv);
+  const std::vector<double> edge = longest_incident_edge(mesh);
+
+  // Labels: 1 or 2, and a tet wholly on one side of x = 1 has that side's label.
+  std::array<double, 3> volume{};
+  std::vector<uint64_t> incident(nv, 0);
+  int64_t four_marked = 0;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    const int32_t label = mesh.tet_region[t];
+    ASSERT_TRUE(label == 1 || label == 2) << t;
+    double min_x = std::numeric_limits<double>::infinity(), max_x = -min_x;
+    int marked = 0;
+    for (const int32_t v : mesh.tets[t]) {
+      const Vec3& p = mesh.vertices[static_cast<std::size_t>(v)];
+      min_x = std::min(min_x, p.x);
+      max_x = std::max(max_x, p.x);
+      marked += run.dmesh.marked[static_cast<std::size_t>(v)];
+      incident[static_cast<std::size_t>(v)] |= uint64_t{1} << label;
+    }
+    if (max_x < 1.0) {
+      EXPECT_EQ(label, 1) << t;
+    }
+    if (min_x > 1.0) {
+      EXPECT_EQ(label, 2) << t;
+    }
+    four_marked += marked == 4 ? 1 : 0;
+    volume[static_cast<std::size_t>(label)] += dmesh_test::tet_volume(mesh, mesh.tets[t]);
+  }
+  EXPECT_EQ(four_marked, 0);
+  // Each region has its cube and the half of the d-mesh's outer shell (up to one edge beyond
+  // the union) on its side: the two are alike (the smaller id only wins tets at the interface).
+  for (const int r : {1, 2}) {
+    EXPECT_GT(volume[static_cast<std::size_t>(r)], 1.0) << r;
+    EXPECT_LT(volume[static_cast<std::size_t>(r)], 1.25) << r;
+  }
+  EXPECT_NEAR(volume[1], volume[2], 0.03);
+
+  // Vertex labels: bits 1.. are the labels of the incident tets; two labels make a marked
+  // interface vertex, which lies within an edge of the plane x = 1.
+  int64_t interface_vertices = 0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const uint64_t labels = run.labels.vertex_labels[v];
+    EXPECT_EQ(labels & ~uint64_t{1}, incident[v]) << v;
+    if ((incident[v] & 0b110) == 0b110) {
+      ++interface_vertices;
+      EXPECT_EQ(run.dmesh.marked[v], 1) << v;
+      EXPECT_LE(std::abs(mesh.vertices[v].x - 1.0), edge[v]) << v;
+      EXPECT_LT(edge[v], 0.1) << v;
+    }
+  }
+  // The interface square (1 x 1) holds about (1 / edge)^2 vertices.
+  EXPECT_GT(interface_vertices, 100);
+  // The stats count the marked vertices by their number of labels (bit 0 included): two
+  // for the interface and the hull, three or more for the hull's edges on the interface.
+  int64_t two_labels = 0, more_labels = 0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const int count = std::popcount(run.labels.vertex_labels[v]);
+    EXPECT_EQ(run.dmesh.marked[v], count >= 2 ? 1 : 0) << v;
+    two_labels += count == 2 ? 1 : 0;
+    more_labels += count >= 3 ? 1 : 0;
+  }
+  EXPECT_EQ(run.labels.stats.interface_vertices, two_labels);
+  EXPECT_EQ(run.labels.stats.junction_vertices, more_labels);
+  EXPECT_GT(more_labels, 0);
+  EXPECT_GT(run.labels.stats.enveloped, 0);
+
+  // No internal edge with both ends marked: an edge whose every face is inside one label.
+  std::map<std::array<int32_t, 3>, std::pair<int, int32_t>> faces;  // count, label of the first tet
+  std::set<std::array<int32_t, 3>> surface;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    const Tet& tet = mesh.tets[t];
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<int32_t, 3> f{};
+      int k = 0;
+      for (int i = 0; i < 4; ++i)
+        if (i != skip) f[static_cast<std::size_t>(k++)] = tet[static_cast<std::size_t>(i)];
+      std::sort(f.begin(), f.end());
+      auto& entry = faces[f];
+      if (entry.first == 1 && entry.second != mesh.tet_region[t]) surface.insert(f);
+      ++entry.first;
+      entry.second = mesh.tet_region[t];
+    }
+  }
+  std::set<std::pair<int32_t, int32_t>> surface_edges;
+  for (const auto& [f, entry] : faces) {
+    ASSERT_LE(entry.first, 2);
+    if (entry.first == 1 || surface.count(f) != 0) {
+      surface_edges.insert({f[0], f[1]});
+      surface_edges.insert({f[0], f[2]});
+      surface_edges.insert({f[1], f[2]});
+    }
+  }
+  int64_t internal_marked = 0;
+  for (const auto& [f, entry] : faces)
+    for (const auto& e : {std::pair{f[0], f[1]}, std::pair{f[0], f[2]}, std::pair{f[1], f[2]}})
+      if (surface_edges.count(e) == 0 && run.dmesh.marked[static_cast<std::size_t>(e.first)] &&
+          run.dmesh.marked[static_cast<std::size_t>(e.second)])
+        ++internal_marked;
+  EXPECT_EQ(internal_marked, 0);
+}
+
+TEST(LabelRegions, SameResultForAnyThreadCount) {
+  Labelled one;
+  {
+    const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    one = label_two_cubes(10);
+  }
+  const Labelled many = label_two_cubes(10);
+  EXPECT_EQ(one.dmesh.mesh.vertices, many.dmesh.mesh.vertices);
+  EXPECT_EQ(one.dmesh.mesh.tets, many.dmesh.mesh.tets);
+  EXPECT_EQ(one.dmesh.mesh.tet_region, many.dmesh.mesh.tet_region);
+  EXPECT_EQ(one.dmesh.marked, many.dmesh.marked);
+  EXPECT_EQ(one.labels.vertex_labels, many.labels.vertex_labels);
+}
+
+TEST(LabelRegions, RejectsBadInput) {
+  const BmtGrid grid = build_bmt(Box3{{-0.3, -0.3, -0.3}, {2.3, 1.3, 1.3}}, BmtParams{0.0, 8, 0},
+                                 [](const Vec3& c, double r) { return std::abs(union_phi(c)) <= r; });
+  const DMesh base = build_dmesh(extract_bmt_mesh(grid), union_phi);
+  {
+    DMesh d = base;
+    EXPECT_THROW(label_regions(
+                     d, [](const Vec3& p) { return RegionSample{union_phi(p) < 0 ? 64 : 0, 0.0}; },
+                     two_cubes_boundary_distance),
+                 InvalidInput);
+  }
+  {
+    DMesh d = base;
+    EXPECT_THROW(label_regions(d, {}, two_cubes_boundary_distance), InvalidInput);
+  }
+  {
+    DMesh d = base;
+    d.marked.pop_back();
+    EXPECT_THROW(label_regions(d, two_cubes_sample, two_cubes_boundary_distance), InvalidInput);
+  }
+}
+
+}  // namespace
+}  // namespace tetpress
