@@ -1,3 +1,7 @@
+# Every test program with the "unit" label, for builds that run only those (the sanitizer
+# build of .ci/run): cmake --build B --target tetpress_unit_tests.
+add_custom_target(tetpress_unit_tests)
+
 # tetpress_test(NAME SOURCES... DEPS...): one GoogleTest runner per stage, registered with ctest.
 function(tetpress_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
@@ -12,6 +16,9 @@ function(tetpress_test name)
   set(labels unit)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})
+  endif()
+  if("unit" IN_LIST labels)
+    add_dependencies(tetpress_unit_tests test_${name})
   endif()
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endfunction()
