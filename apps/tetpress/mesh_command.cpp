@@ -273,7 +273,9 @@ int run_mesh(const MeshCommandOptions& options) {
   // How far the boundary is from the input (not part of the meshing time).
   const auto evaluate_start = std::chrono::steady_clock::now();
   const bool fitted = stop_after == PipelineStage::compress || stop_after == PipelineStage::finish;
-  const FidelityReport measured = fitted ? measure_fidelity_report(model, result.mesh) : FidelityReport{};
+  // Measured for the report and the summary; a quiet run without a report shows neither.
+  const bool wanted = !options.report.empty() || !options.quiet;
+  const FidelityReport measured = fitted && wanted ? measure_fidelity_report(model, result.mesh) : FidelityReport{};
   const Fidelity& fidelity = measured.global;
   const double evaluate_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - evaluate_start).count();

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <set>
@@ -22,8 +23,28 @@ const std::string data_dir = TETPRESS_DATA_DIR;
 struct MultiCase {
   std::string model;
   std::string edge_length;
+  // Mesh the manifest form too and compare the bytes (CI does it at 2%, MeshMultiForms,
+  // to keep its time; the slow cases here).
+  bool compare_forms = false;
 };
 void PrintTo(const MultiCase& c, std::ostream* os) { *os << c.model << " -e " << c.edge_length; }
+
+// The MSH form of `model` and its manifest give the same file at `edge_length`.
+void expect_same_mesh_from_both_forms(const std::string& model, const std::string& edge_length,
+                                      const std::filesystem::path& from_msh) {
+  const ScratchDir dir("multi-forms");
+  const std::string folder = data_dir + "/multi/" + model + "/";
+  std::filesystem::path msh = from_msh;
+  if (msh.empty()) {
+    msh = dir.file("msh.msh");
+    const ProcessResult run = run_tetpress({folder + model + ".msh", "-o", msh.string(), "-e", edge_length, "-q"});
+    ASSERT_EQ(run.exit_status, 0) << run.err;
+  }
+  const auto from_manifest = dir.file("manifest.msh");
+  const ProcessResult run = run_tetpress({folder + "multi.json", "-o", from_manifest.string(), "-e", edge_length, "-q"});
+  ASSERT_EQ(run.exit_status, 0) << run.err;
+  EXPECT_TRUE(slurp(msh) == slurp(from_manifest)) << model << ": the MSH and manifest forms gave different meshes";
+}
 
 // The last line of the read-back script's output (Gmsh may print on stdout before it).
 nlohmann::json last_json_line(const std::string& out) {
@@ -43,12 +64,7 @@ void mesh_and_judge(const MultiCase& c) {
   const nlohmann::json report = nlohmann::json::parse(slurp(report_path));
   const double finest_edge = report["options"]["finest_edge_length"].get<double>();
 
-  // The other form of the same model gives the same bytes.
-  const auto from_manifest = dir.file("manifest.msh");
-  const ProcessResult run_manifest =
-      run_tetpress({folder + "multi.json", "-o", from_manifest.string(), "-e", c.edge_length, "-q"});
-  ASSERT_EQ(run_manifest.exit_status, 0) << run_manifest.err;
-  EXPECT_TRUE(slurp(out) == slurp(from_manifest)) << "the MSH and manifest forms gave different meshes";
+  if (c.compare_forms) expect_same_mesh_from_both_forms(c.model, c.edge_length, out);
 
   // The evaluator, with the patches as the reference.
   const nlohmann::json manifest = nlohmann::json::parse(slurp(folder + "multi.json"));
@@ -151,14 +167,23 @@ INSTANTIATE_TEST_SUITE_P(OnePercent, MeshMulti,
                                            MultiCase{"cgal_complex", "1%"}, MultiCase{"saltdome", "1%"}),
                          case_name);
 
-// About a million tets each (cgal_complex and saltdome are there at 1% already): run with
-// `ctest -L slow`.
+// About a million tets each (cgal_complex and saltdome are there at 1% already, repeated
+// here with the forms compared): run with `ctest -L slow`.
 class MeshMultiFine : public ::testing::TestWithParam<MultiCase> {};
 TEST_P(MeshMultiFine, MeetsTheFloorsOfTheProject) { mesh_and_judge(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(AboutAMillionTets, MeshMultiFine,
-                         ::testing::Values(MultiCase{"boxes_sphere", "0.75%"}, MultiCase{"nested_spheres", "0.85%"}),
+                         ::testing::Values(MultiCase{"boxes_sphere", "0.75%", true},
+                                           MultiCase{"nested_spheres", "0.85%", true},
+                                           MultiCase{"cgal_complex", "1%", true}, MultiCase{"saltdome", "1%", true}),
                          case_name);
+
+class MeshMultiForms : public ::testing::TestWithParam<std::string> {};
+TEST_P(MeshMultiForms, MshAndManifestGiveTheSameFile) { expect_same_mesh_from_both_forms(GetParam(), "2%", {}); }
+
+INSTANTIATE_TEST_SUITE_P(TwoPercent, MeshMultiForms,
+                         ::testing::Values("boxes_sphere", "nested_spheres", "cgal_complex", "saltdome"),
+                         [](const auto& param) { return param.param; });
 
 }  // namespace
 }  // namespace tetpress::testing
