@@ -127,14 +127,16 @@ BoundaryModel region_boundary(const BoundaryModel& model, int32_t r) {
   return part;
 }
 
-int count_regions(const BoundaryModel& model) {
+// The non-exterior region ids of the triangles, ascending (named or not).
+std::vector<int32_t> region_ids(const BoundaryModel& model) {
   std::vector<int32_t> ids;
   for (const RegionPair& pair : model.triangle_regions) {
     if (pair.from != 0) ids.push_back(pair.from);
     if (pair.to != 0) ids.push_back(pair.to);
   }
   std::sort(ids.begin(), ids.end());
-  return static_cast<int>(std::unique(ids.begin(), ids.end()) - ids.begin());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
 }
 
 // The input surfaces the marked vertices of a labelled d-mesh are pushed onto: per vertex its
@@ -303,13 +305,16 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
                dmesh.stats.enveloped, dmesh.stats.marked, dmesh.stats.passes);
 
   // Several regions: label the kept tets, mark the delimiting surfaces, aim at the interfaces.
-  stats.multi_region = count_regions(model) > 1;
+  const std::vector<int32_t> regions = region_ids(model);
+  stats.multi_region = regions.size() > 1;
   std::optional<RegionTargets> targets;
   if (stats.multi_region) {
     const StageClock clock(stats, "regions");
     std::vector<std::unique_ptr<BoundaryDistance>> region_distance;
-    for (const auto& [id, name] : model.region_names) {
-      if (id <= 0) continue;
+    if (regions.front() < 0 || regions.back() > 63)
+      throw InvalidInput(fmt::format("{}: region ids must lie in [0, 63] for several regions (found {})",
+                                     model.source, regions.front() < 0 ? regions.front() : regions.back()));
+    for (const int32_t id : regions) {
       if (static_cast<std::size_t>(id) >= region_distance.size()) region_distance.resize(static_cast<std::size_t>(id) + 1);
       region_distance[static_cast<std::size_t>(id)] = std::make_unique<BoundaryDistance>(region_boundary(model, id));
     }
