@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_cli.hpp"
+#include "support/tetquality_checks.hpp"
 
 namespace tetpress::testing {
 namespace {
@@ -29,13 +30,7 @@ TEST(MeshCommand, GridStageOfSpotIsAConformingMaubachGridInEveryFormat) {
     EXPECT_TRUE(run.err.empty()) << run.err;  // --quiet
     const nlohmann::json q = tetquality({out.string()});
     const nlohmann::json report = nlohmann::json::parse(slurp(report_path));
-    EXPECT_EQ(q["n_inverted"], 0);
-    EXPECT_EQ(q["n_zero_volume"], 0);
-    EXPECT_EQ(q["n_faces_shared_by_more_than_two_tets"], 0);
-    EXPECT_EQ(q["n_duplicate_tets"], 0);
-    EXPECT_EQ(q["n_unreferenced_vertices"], 0);
-    EXPECT_EQ(q["n_folded_faces"], 0);
-    EXPECT_EQ(q["n_exterior_boundary_edges_not_shared_by_two_faces"], 0);
+    expect_valid_and_conforming(q);
     EXPECT_NEAR(q["min_dihedral_deg"].get<double>(), 45.0, 1e-9);
     EXPECT_NEAR(q["max_dihedral_deg"].get<double>(), 120.0, 1e-9);
     // The report agrees with the evaluator.

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_cli.hpp"
+#include "support/tetquality_checks.hpp"
 
 namespace tetpress::testing {
 namespace {
@@ -31,13 +32,7 @@ void mesh_and_judge(const MeshCase& c) {
   const nlohmann::json q = nlohmann::json::parse(judged.out);
 
   // Valid and conforming.
-  EXPECT_EQ(q["n_inverted"], 0);
-  EXPECT_EQ(q["n_zero_volume"], 0);
-  EXPECT_EQ(q["n_folded_faces"], 0);
-  EXPECT_EQ(q["n_faces_shared_by_more_than_two_tets"], 0);
-  EXPECT_EQ(q["n_duplicate_tets"], 0);
-  EXPECT_EQ(q["n_unreferenced_vertices"], 0);
-  EXPECT_EQ(q["n_exterior_boundary_edges_not_shared_by_two_faces"], 0);
+  expect_valid_and_conforming(q);
   // Fidelity: volume within 1% of the input's, Hausdorff distance within the finest edge.
   const double input_volume = report["fidelity"]["volume_input"].get<double>();
   EXPECT_NEAR(q["total_volume"].get<double>(), input_volume, 0.01 * input_volume);

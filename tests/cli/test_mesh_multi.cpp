@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_cli.hpp"
+#include "support/tetquality_checks.hpp"
 
 namespace tetpress::testing {
 namespace {
@@ -78,13 +79,7 @@ void mesh_and_judge(const MultiCase& c) {
   const nlohmann::json q = nlohmann::json::parse(judged.out);
 
   // Valid and conforming (across the interfaces too: a face is shared by at most two tets).
-  EXPECT_EQ(q["n_inverted"], 0);
-  EXPECT_EQ(q["n_zero_volume"], 0);
-  EXPECT_EQ(q["n_folded_faces"], 0);
-  EXPECT_EQ(q["n_faces_shared_by_more_than_two_tets"], 0);
-  EXPECT_EQ(q["n_duplicate_tets"], 0);
-  EXPECT_EQ(q["n_unreferenced_vertices"], 0);
-  EXPECT_EQ(q["n_exterior_boundary_edges_not_shared_by_two_faces"], 0);
+  expect_valid_and_conforming(q);
   // Quality floor (DESIGN §10).
   EXPECT_GE(q["min_dihedral_deg"].get<double>(), 10.0);
   EXPECT_LE(q["max_dihedral_deg"].get<double>(), 160.0);
