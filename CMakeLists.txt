@@ -50,7 +50,7 @@ add_subdirectory(src)
 add_library(tetpress_lib INTERFACE)
 target_link_libraries(tetpress_lib INTERFACE tetpress_core tetpress_io tetpress_model
                                              tetpress_distance tetpress_bmt tetpress_writers
-                                             tetpress_dmesh tetpress_compress tetpress_finish tetpress_pipeline)
+                                             tetpress_dmesh tetpress_compress tetpress_improve tetpress_pipeline)
 
 add_subdirectory(apps/tetpress)
 

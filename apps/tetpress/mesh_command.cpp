@@ -227,6 +227,44 @@ std::string with_thousands(int64_t value) {
   return value < 0 ? "-" + out : out;
 }
 
+// The improvement stage's figures: quality before and after, per operation counts, times.
+nlohmann::json improve_json(const PipelineStats& stats) {
+  if (!stats.improved) return {{"run", false}};
+  const ImproveStats& s = stats.improve;
+  nlohmann::json removals = nlohmann::json::object();
+  int64_t total_removals = 0;
+  for (std::size_t n = 3; n < s.edge_removals.size(); ++n) {
+    if (s.edge_removals[n] == 0) continue;
+    removals[std::to_string(n)] = s.edge_removals[n];
+    total_removals += s.edge_removals[n];
+  }
+  return {{"run", true},
+          {"min_dihedral_before_deg", s.min_dihedral_before_deg},
+          {"max_dihedral_before_deg", s.max_dihedral_before_deg},
+          {"min_quality_before_deg", s.min_quality_before_deg},
+          {"min_dihedral_after_deg", s.min_dihedral_after_deg},
+          {"max_dihedral_after_deg", s.max_dihedral_after_deg},
+          {"min_quality_after_deg", s.min_quality_after_deg},
+          {"target_quality_deg", stats.improve_target_deg},
+          {"below_target_before", s.worklist_before},
+          {"below_target_after", s.worklist_after},
+          {"tets_before", s.tets_before},
+          {"tets_after", s.tets_after},
+          {"rounds", s.rounds},
+          {"edge_removals", total_removals},
+          {"edge_removals_by_ring_size", removals},
+          {"flips_2_3", s.flips_23},
+          {"flip_attempts", s.flip_attempts},
+          {"smoothing_moves", s.smoothing_moves},
+          {"vertices_smoothed", s.vertices_smoothed},
+          {"vertices_moved", s.vertices_moved},
+          {"halted", s.pending},
+          {"halted_placed", s.pending_placed},
+          {"max_distance_left", s.max_pending_distance_after},
+          {"seconds", {{"total", s.seconds}, {"placement", s.placement_seconds}, {"smoothing", s.smoothing_seconds},
+                       {"flips", s.flip_seconds}}}};
+}
+
 }  // namespace
 
 int run_mesh(const MeshCommandOptions& options) {
@@ -321,13 +359,7 @@ int run_mesh(const MeshCommandOptions& options) {
           {"max_distance_left", stats.max_distance_left},
           {"mean_distance_left", stats.mean_distance_left},
           {"min_height_ratio", stats.min_height_ratio}}},
-        {"finish",
-         {{"run", stats.finished},
-          {"min_dihedral_before_deg", stats.finish_min_dihedral_before},
-          {"max_dihedral_before_deg", stats.finish_max_dihedral_before},
-          {"vertices_moved", stats.finish_vertices_moved},
-          {"halted_placed", stats.finish_pending_placed},
-          {"max_distance_left", stats.max_distance_left_after_finish}}},
+        {"improve", improve_json(stats)},
         {"quality", quality_json(quality, model, check)},
         {"fidelity",
          {{"measured", fitted},
@@ -354,6 +386,17 @@ int run_mesh(const MeshCommandOptions& options) {
   if (!options.quiet) {
     std::cerr << fmt::format("tetpress: wrote {} ({} tets, {} vertices) in {:.2f} s\n", options.output.string(),
                              quality.n_tets, quality.n_vertices, seconds);
+    if (result.stats.improved) {
+      const ImproveStats& s = result.stats.improve;
+      int64_t removals = 0;
+      for (const int64_t count : s.edge_removals) removals += count;
+      std::cerr << fmt::format("tetpress: improvement {:.2f}..{:.2f} -> {:.2f}..{:.2f} deg in {:.2f} s: {} edge removals, "
+                               "{} 2-3 flips, {} smoothing moves, {} of {} halted placed, {} rounds\n",
+                               s.min_dihedral_before_deg, s.max_dihedral_before_deg, s.min_dihedral_after_deg,
+                               s.max_dihedral_after_deg, s.seconds, with_thousands(removals), with_thousands(s.flips_23),
+                               with_thousands(s.smoothing_moves), with_thousands(s.pending_placed),
+                               with_thousands(s.pending), s.rounds);
+    }
     std::cerr << fmt::format("tetpress: dihedral angles {:.2f}..{:.2f} deg, radius ratio min {:.3f}, inverted {}\n",
                              quality.min_dihedral_deg, quality.max_dihedral_deg, quality.min_radius_ratio,
                              quality.n_inverted);

@@ -10,7 +10,7 @@
 #include "tetpress/boundary_model.hpp"
 #include "tetpress/compress.hpp"
 #include "tetpress/dmesh.hpp"
-#include "tetpress/finish.hpp"
+#include "tetpress/improve.hpp"
 #include "tetpress/tet_mesh.hpp"
 
 namespace tetpress {
@@ -31,8 +31,8 @@ struct MeshOptions {
   PipelineStage stop_after = PipelineStage::finish;
   DMeshParams dmesh;
   CompressParams compress;
-  bool finish = true;  // run the quality-improving finishing stage (PipelineStage::finish)
-  FinishParams finish_params;
+  bool finish = true;  // run the improvement stage (PipelineStage::finish; --no-finish turns it off)
+  ImproveParams improve;
 };
 
 struct StageTiming {
@@ -58,13 +58,10 @@ struct PipelineStats {
   double max_distance_left = 0.0;
   double mean_distance_left = 0.0;
   double min_height_ratio = 1.0;
-  // Finishing (when run).
-  bool finished = false;
-  double finish_min_dihedral_before = 0.0;
-  double finish_max_dihedral_before = 0.0;
-  int64_t finish_vertices_moved = 0;
-  int64_t finish_pending_placed = 0;
-  double max_distance_left_after_finish = 0.0;
+  // Improvement (when run).
+  bool improved = false;
+  double improve_target_deg = 0.0;  // the quality target it worked toward
+  ImproveStats improve;
   // Several regions: the labelling of the d-mesh, and how the targets were found.
   bool multi_region = false;
   RegionLabelStats labels;

@@ -8,7 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "distance/bvh.hpp"
-#include "distance/exact_orient.hpp"
+#include "tetpress/exact_orient.hpp"
 #include "distance/model_check.hpp"
 #include "tetpress/distance.hpp"
 

@@ -14,10 +14,12 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include "tetpress/bmt.hpp"
 #include "tetpress/distance.hpp"
 #include "tetpress/errors.hpp"
+#include "tetpress/improve.hpp"
 #include "tetpress/junction_curves.hpp"
 
 namespace tetpress {
@@ -145,7 +147,7 @@ std::vector<int32_t> region_ids(const BoundaryModel& model) {
 class RegionTargets {
  public:
   RegionTargets(const BoundaryModel& model, const BoundaryDistance& distance, std::vector<uint64_t> labels)
-      : distance_(distance), junctions_(model), labels_(std::move(labels)) {
+      : model_(model), distance_(distance), junctions_(model), labels_(std::move(labels)) {
     for (const RegionPair& pair : model.triangle_regions) {
       if (pair.from < 0 || pair.from >= 64 || pair.to < 0 || pair.to >= 64) continue;
       pairs_.push_back(region_bit(pair.from) | region_bit(pair.to));
@@ -163,11 +165,31 @@ class RegionTargets {
     return Kind::fallback;
   }
 
-  BoundaryTarget operator()(int32_t vertex, const Vec3& p) const {
+  BoundaryTarget operator()(int32_t vertex, const Vec3& p) const { return query(vertex, p, nullptr); }
+
+  // The role of marked vertex v in the improvement stage, and its target with the local frame.
+  VertexRole role(int32_t vertex) const {
+    switch (kind(labels_[static_cast<std::size_t>(vertex)])) {
+      case Kind::junction: return VertexRole::curve;
+      case Kind::junction_point: return VertexRole::fixed;
+      default: return VertexRole::surface;
+    }
+  }
+  ConstraintPoint constraint(int32_t vertex, const Vec3& p) const {
+    ConstraintPoint c;
+    c.closest = query(vertex, p, &c.direction).closest;
+    return c;
+  }
+
+ private:
+  // The target of `vertex` seen from p; `direction` (when given) gets the unit normal of the
+  // nearest triangle (an interface) or the unit direction of the nearest junction segment.
+  BoundaryTarget query(int32_t vertex, const Vec3& p, Vec3* direction) const {
     const uint64_t mask = labels_[static_cast<std::size_t>(vertex)];
     if (std::popcount(mask) == 2 && has_pair(mask)) {
       const int32_t a = std::countr_zero(mask), b = 63 - std::countl_zero(mask);
       const NearestResult r = distance_.nearest_between(p, a, b);
+      if (direction != nullptr) *direction = triangle_normal(r.triangle);
       return {r.closest, r.region == b ? -r.distance : r.distance, false};
     }
     if (has_junction_point(mask)) {  // four or more labels where four or more regions meet
@@ -176,23 +198,43 @@ class RegionTargets {
     }
     if (std::popcount(mask) >= 3) {
       const JunctionNearest j = junctions_.nearest(p, mask);
-      if (std::isfinite(j.distance)) return {j.closest, j.distance, true};
+      if (std::isfinite(j.distance)) {
+        if (direction != nullptr && j.segment >= 0) {
+          const auto ends = junctions_.segment_vertices(static_cast<std::size_t>(j.segment));
+          *direction = normalized(model_.vertices[static_cast<std::size_t>(ends[1])] -
+                                  model_.vertices[static_cast<std::size_t>(ends[0])]);
+        }
+        return {j.closest, j.distance, true};
+      }
     }
     BoundaryTarget best{p, std::numeric_limits<double>::infinity(), true};
+    int32_t triangle = -1;
     for (const RegionMask pair : pairs_) {
       if ((pair & ~mask) != 0) continue;
       const int32_t a = std::countr_zero(pair), b = 63 - std::countl_zero(pair);
       const NearestResult r = distance_.nearest_between(p, a, b);
-      if (r.distance < best.signed_distance) best = {r.closest, r.distance, true};
+      if (r.distance < best.signed_distance) {
+        best = {r.closest, r.distance, true};
+        triangle = r.triangle;
+      }
     }
     if (!std::isfinite(best.signed_distance)) {
       const NearestResult r = distance_.nearest(p);
       best = {r.closest, r.distance, true};
+      triangle = r.triangle;
     }
+    if (direction != nullptr) *direction = triangle_normal(triangle);
     return best;
   }
 
- private:
+  Vec3 triangle_normal(int32_t t) const {
+    if (t < 0) return {};
+    const Triangle& k = model_.triangles[static_cast<std::size_t>(t)];
+    const auto& x = model_.vertices;
+    return normalized(triangle_area_vector(x[static_cast<std::size_t>(k[0])], x[static_cast<std::size_t>(k[1])],
+                                           x[static_cast<std::size_t>(k[2])]));
+  }
+
   bool has_pair(uint64_t mask) const { return std::binary_search(pairs_.begin(), pairs_.end(), mask); }
   bool has_junction_point(uint64_t mask) const {
     if (std::popcount(mask) < 4) return false;
@@ -200,11 +242,38 @@ class RegionTargets {
       if ((set & ~mask) == 0) return true;
     return false;
   }
+  const BoundaryModel& model_;
   const BoundaryDistance& distance_;
   JunctionCurves junctions_;
   std::vector<uint64_t> labels_;
   std::vector<RegionMask> pairs_;  // the region pairs of the input triangles, sorted
 };
+
+// 1 for every vertex of a face that belongs to one tet only.
+std::vector<uint8_t> hull_vertices(const TetMesh& mesh) {
+  std::vector<std::array<int32_t, 3>> faces(mesh.tets.size() * 4);
+  tbb::parallel_for(std::size_t{0}, mesh.tets.size(), [&](std::size_t t) {
+    const Tet& tet = mesh.tets[t];
+    for (std::size_t k = 0; k < 4; ++k) {
+      std::array<int32_t, 3> face{};
+      std::size_t m = 0;
+      for (std::size_t j = 0; j < 4; ++j)
+        if (j != k) face[m++] = tet[j];
+      std::sort(face.begin(), face.end());
+      faces[t * 4 + k] = face;
+    }
+  });
+  tbb::parallel_sort(faces.begin(), faces.end());
+  std::vector<uint8_t> hull(mesh.vertices.size(), 0);
+  for (std::size_t i = 0; i < faces.size();) {
+    std::size_t j = i + 1;
+    while (j < faces.size() && faces[j] == faces[i]) ++j;
+    if (j - i == 1)
+      for (const int32_t v : faces[i]) hull[static_cast<std::size_t>(v)] = 1;
+    i = j;
+  }
+  return hull;
+}
 
 void name_regions(TetMesh& mesh, const BoundaryModel& model) {
   mesh.region_names.clear();
@@ -394,26 +463,49 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
   report(progress, "compress", 1.0);
 
   if (options.stop_after == PipelineStage::finish && options.finish) {
-    const StageClock clock(stats, "finish");
-    report(progress, "finish", 0.0);
-    std::vector<uint8_t> pending(result.mesh.vertices.size(), 0);
-    for (std::size_t v = 0; v < pending.size(); ++v) pending[v] = result.marked[v] && !result.arrived[v] ? 1 : 0;
-    ProjectionFn project = [&](int32_t, const Vec3& p) { return hull_distance->nearest(p).closest; };
-    if (targets) project = [&](int32_t v, const Vec3& p) { return (*targets)(v, p).closest; };
-    FinishResult finished = finish_mesh(result.mesh, result.arrived, pending, project, options.finish_params);
-    if (finished.inverted_after > 0)
-      throw MeshingFailed(fmt::format("finishing left {} inverted tets", finished.inverted_after));
-    result.arrived = std::move(finished.on_surface);
-    stats.finished = true;
-    stats.finish_min_dihedral_before = finished.min_dihedral_before_deg;
-    stats.finish_max_dihedral_before = finished.max_dihedral_before_deg;
-    stats.finish_vertices_moved = finished.vertices_moved;
-    stats.finish_pending_placed = finished.pending_placed;
-    stats.max_distance_left_after_finish = finished.max_pending_distance_after;
-    spdlog::info("finish: dihedral {:.2f}..{:.2f} -> {:.2f}..{:.2f} deg, {} vertices moved, {} of {} halted placed",
-                 finished.min_dihedral_before_deg, finished.max_dihedral_before_deg, finished.min_dihedral_after_deg,
-                 finished.max_dihedral_after_deg, finished.vertices_moved, finished.pending_placed, finished.pending);
-    report(progress, "finish", 1.0);
+    const StageClock clock(stats, "improve");
+    report(progress, "improve", 0.0);
+    // Roles: marked vertices stay on (or, when halted, go to) their target; the other
+    // vertices on the hull of the d-mesh (none, unless it reaches the grid's box) stay put.
+    ImproveConstraints constraints;
+    const std::size_t n = result.mesh.vertices.size();
+    constraints.role.assign(n, VertexRole::free);
+    constraints.pending.assign(n, 0);
+    const std::vector<uint8_t> hull_vertex = hull_vertices(result.mesh);
+    for (std::size_t v = 0; v < n; ++v) {
+      if (result.marked[v]) {
+        constraints.role[v] = targets ? targets->role(static_cast<int32_t>(v)) : VertexRole::surface;
+        constraints.pending[v] = result.arrived[v] ? 0 : 1;
+      } else if (hull_vertex[v]) {
+        constraints.role[v] = VertexRole::fixed;
+      }
+    }
+    constraints.target = [&](int32_t, const Vec3& p) {
+      const NearestResult nearest = hull_distance->nearest(p);
+      const Triangle& t = hull.triangles[static_cast<std::size_t>(nearest.triangle)];
+      const auto& x = hull.vertices;
+      return ConstraintPoint{nearest.closest,
+                             normalized(triangle_area_vector(x[static_cast<std::size_t>(t[0])], x[static_cast<std::size_t>(t[1])],
+                                                             x[static_cast<std::size_t>(t[2])]))};
+    };
+    if (targets) constraints.target = [&](int32_t v, const Vec3& p) { return targets->constraint(v, p); };
+    const ImproveResult improved = improve_mesh(result.mesh, constraints, options.improve);
+    if (improved.stats.invalid_after > 0)
+      throw MeshingFailed(fmt::format("the improvement stage left {} tets that are not positively oriented",
+                                      improved.stats.invalid_after));
+    for (std::size_t v = 0; v < n; ++v) result.arrived[v] = result.marked[v] && !improved.pending_left[v] ? 1 : 0;
+    stats.improved = true;
+    stats.improve_target_deg = options.improve.target_quality_deg;
+    stats.improve = improved.stats;
+    const ImproveStats& s = improved.stats;
+    int64_t removals = 0;
+    for (const int64_t count : s.edge_removals) removals += count;
+    spdlog::info("improve: dihedral {:.2f}..{:.2f} -> {:.2f}..{:.2f} deg, {} tets below target -> {}, {} edge removals, "
+                 "{} 2-3 flips, {} smoothing moves, {} of {} halted placed, {} rounds",
+                 s.min_dihedral_before_deg, s.max_dihedral_before_deg, s.min_dihedral_after_deg, s.max_dihedral_after_deg,
+                 s.worklist_before, s.worklist_after, removals, s.flips_23, s.smoothing_moves, s.pending_placed, s.pending,
+                 s.rounds);
+    report(progress, "improve", 1.0);
   }
   finish_labels();
   return result;

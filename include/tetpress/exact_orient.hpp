@@ -1,4 +1,4 @@
-// Internal: the sign of orient3d (det[b-a, c-a, d-a]), exact: a floating-point filter, then
+// The sign of orient3d (det[b-a, c-a, d-a]), exact: a floating-point filter, then
 // exact expansion arithmetic (error-free products and sums, Shewchuk 1997) when it is unsure.
 #pragma once
 

@@ -1,0 +1,139 @@
+// The mesh improvement stage (DESIGN §7): topological flips, constrained smoothing and the
+// placement of halted vertices, driven by a worklist of the tets below a quality target.
+#pragma once
+
+// How it works
+// ------------
+// Quality of a tet: q = min(theta_min, w (180 - theta_max), rho * radius ratio) in degrees,
+// with the dihedral angles and the radius ratio (3 r_in / r_circ) of ../shared/tools/tetquality,
+// w = max_angle_weight, rho = radius_ratio_weight (w = 0.5: q >= 25 means theta_min >= 25 and
+// theta_max <= 130; rho = 250: radius ratio >= 0.1, which rules out needles, tets whose
+// dihedral angles are fine but whose four corners lie near a line). A tet whose 6V <= 1e-12 * longest edge^3 is invalid (q = -inf); that
+// floor is far above the rounding error of the determinant (< 1e-15 l^3), so every tet the
+// stage accepts is positively oriented by exact arithmetic too (checked at the end with the
+// exact predicate).
+//
+// The worklist: the tets with q < target_quality_deg. Each round
+//  1. places halted ("pending") vertices on their target where their star stays above
+//     min(its quality, pending_floor_deg), so the worst tet never gets worse;
+//  2. smooths the vertices of the worklist tets, worst first, in colours of the vertex
+//     adjacency (vertices of one colour share no tet: they move in parallel, and the result
+//     does not depend on the thread count): each vertex climbs the minimum quality of its star
+//     by an active-set ascent (the steepest direction of the worst tets' gradients, a step
+//     predicted where the next tet becomes the worst, halved until the minimum rises), then
+//     tries the centroid of its neighbours; a surface vertex moves in the tangent plane of its
+//     surface and is projected back, a curve vertex moves along its curve, a fixed vertex never;
+//  3. flips, in order of quality (sequential, deterministic): for a worklist tet, the best of
+//     the removals of its six edges (the ring of n tets around an edge replaced by the
+//     2n - 4 tets of the best triangulation of the ring polygon, dynamic programming over the
+//     sub-polygons; n = 3 is the 3-2 flip, n = 4 the 4-4 flip) and the 2-3 flips of its four
+//     faces, when it raises the minimum quality of the tets it replaces. Only edges whose ring
+//     is closed and of one label, and faces between two tets of one label, are flipped: no flip
+//     crosses the hull or a region interface, which stay exactly as they are.
+// New tets below the target join the worklist. The stage ends when a round improves nothing or
+// after max_rounds.
+//
+// Fidelity: a surface vertex stays on its surface (every accepted position is a projection),
+// and only where every incident surface edge keeps its midpoint within
+// max(its previous distance, feature_tolerance * edge length) of the surface (this guards sharp
+// features); a pending vertex never moves farther from its target.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "tetpress/geometry.hpp"
+#include "tetpress/tet_mesh.hpp"
+
+namespace tetpress {
+
+// What a vertex may do.
+enum class VertexRole : uint8_t {
+  free,     // interior: moves anywhere its star allows
+  surface,  // on its target surface: moves within it
+  curve,    // on a junction curve: moves along it
+  fixed,    // never moves (junction points, hull vertices off the input)
+};
+
+// The target of a constrained vertex seen from p: the closest point, and the unit normal of
+// the surface there (surface role) or the unit tangent of the curve (curve role); a zero
+// direction when unknown.
+struct ConstraintPoint {
+  Vec3 closest;
+  Vec3 direction;
+};
+// Called concurrently: must be thread-safe and deterministic.
+using ConstraintFn = std::function<ConstraintPoint(int32_t vertex, const Vec3& p)>;
+
+struct ImproveConstraints {
+  std::vector<VertexRole> role;  // per vertex (empty: every vertex free)
+  // Per vertex, 1 when the vertex is not yet on its target (halted in compression): it is
+  // placed there when its star allows and then takes its role (empty: none).
+  std::vector<uint8_t> pending;
+  ConstraintFn target;  // needed when any role is surface or curve, or any vertex pending
+};
+
+struct ImproveParams {
+  double target_quality_deg = 27.5;  // tets below this are worked on (q as above)
+  double max_angle_weight = 0.5;     // w in q; 0: theta_min only
+  double radius_ratio_weight = 250;  // rho in q, degrees per unit radius ratio; 0: no such term
+  int max_rounds = 16;               // rounds of placement, smoothing and flips
+  bool flips = true;                 // edge removal and 2-3 flips
+  bool smoothing = true;             // vertex smoothing
+  int max_ring = 10;                 // largest edge ring removed (n, >= 3)
+  // Hull edges are removed (the 2-2 flip of two hull faces, with the tets beneath) only where
+  // the two faces are flat within this fraction of the edge length (0: never); see flips.hpp.
+  double boundary_flatness = 0.05;
+  int smoothing_iterations = 6;      // ascent steps per vertex per round
+  int line_search_steps = 8;         // step halvings tried per ascent step
+  double feature_tolerance = 0.2;    // surface-edge midpoint distance allowed, times edge length
+  double pending_floor_deg = 25.0;   // placement keeps the star above min(its quality, this)
+  double min_improvement_deg = 1e-4; // a flip or a move must raise the local minimum this much
+};
+
+struct ImproveStats {
+  double min_dihedral_before_deg = 0.0;
+  double max_dihedral_before_deg = 0.0;
+  double min_quality_before_deg = 0.0;
+  int64_t worklist_before = 0;  // tets below the target on input
+  double min_dihedral_after_deg = 0.0;
+  double max_dihedral_after_deg = 0.0;
+  double min_quality_after_deg = 0.0;
+  int64_t worklist_after = 0;
+  int64_t invalid_after = 0;  // tets that are not positive by the exact predicate (0 unless the input had some)
+  int rounds = 0;
+  // Flips: edge removals by ring size (index n = tets around the edge; [3] = 3-2, [4] = 4-4)
+  // and 2-3 face flips.
+  std::array<int64_t, 16> edge_removals{};
+  std::array<int64_t, 16> hull_edge_removals{};  // the same for hull edges (by tets around them)
+  int64_t flips_23 = 0;
+  int64_t flip_attempts = 0;        // worklist tets tried
+  int64_t smoothing_moves = 0;      // accepted ascent steps and centroid moves
+  int64_t vertices_smoothed = 0;    // smoothing calls that moved their vertex
+  int64_t pending = 0;              // pending vertices on input
+  int64_t pending_placed = 0;       // of them, now on their target
+  double max_pending_distance_after = 0.0;  // largest distance left by a pending vertex
+  int64_t vertices_moved = 0;       // distinct vertices whose position changed
+  int64_t tets_before = 0;
+  int64_t tets_after = 0;
+  double seconds = 0.0;
+  double smoothing_seconds = 0.0;
+  double flip_seconds = 0.0;
+  double placement_seconds = 0.0;
+};
+
+struct ImproveResult {
+  ImproveStats stats;
+  std::vector<uint8_t> pending_left;  // per vertex: 1 when still pending after the stage
+};
+
+// Improves `mesh` in place: positions, tets (flipped tets take the label of the tets they
+// replace; int_cell_data values: the largest of theirs), the number of tets may change;
+// vertices are neither added nor removed. Deterministic for any thread count. Throws
+// InvalidInput for wrong sizes, out-of-range indices, a constrained vertex without a target
+// function, or bad parameters. Never makes the worst quality worse nor inverts a tet; the
+// inverted tets of an input (if any) are left as they are.
+ImproveResult improve_mesh(TetMesh& mesh, const ImproveConstraints& constraints, const ImproveParams& params = {});
+
+}  // namespace tetpress

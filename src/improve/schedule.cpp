@@ -1,0 +1,270 @@
+// Schedule: the worklist of tets below the target, rounds of pending placement, smoothing
+// in colour batches (parallel, thread-count independent) and flips in quality order.
+#include "improve/schedule.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace tetpress::improve_detail {
+namespace {
+
+std::size_t at(int32_t v) { return static_cast<std::size_t>(v); }
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~Stopwatch() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  Stopwatch(const Stopwatch&) = delete;
+  Stopwatch& operator=(const Stopwatch&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+void sort_unique(std::vector<int32_t>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
+}  // namespace
+
+Schedule::Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const ImproveParams& params,
+                   ImproveStats& stats)
+    : topology_(mesh),
+      positions_(mesh.vertices),
+      roles_(constraints.role.empty() ? std::vector<VertexRole>(mesh.vertices.size(), VertexRole::free) : constraints.role),
+      pending_(constraints.pending.empty() ? std::vector<uint8_t>(mesh.vertices.size(), 0) : constraints.pending),
+      target_(constraints.target),
+      params_(params),
+      stats_(stats) {
+  weights_ = {params.max_angle_weight, params.radius_ratio_weight};
+  smoothing_.weight = weights_;
+  smoothing_.iterations = params.smoothing_iterations;
+  smoothing_.line_search_steps = params.line_search_steps;
+  smoothing_.feature_tolerance = params.feature_tolerance;
+  smoothing_.min_improvement = params.min_improvement_deg;
+  vertex_changed_.assign(positions_.size(), 1);
+  vertex_tried_.assign(positions_.size(), 0);
+  quality_.resize(topology_.slot_count());
+  tbb::parallel_for(std::size_t{0}, quality_.size(), [&](std::size_t t) { quality_[t] = quality_of_slot(static_cast<int32_t>(t)); });
+  for (std::size_t t = 0; t < quality_.size(); ++t)
+    if (quality_[t] < params_.target_quality_deg) worklist_.push_back(static_cast<int32_t>(t));
+}
+
+double Schedule::quality_of_slot(int32_t t) const {
+  const Tet& k = topology_.tet(t);
+  return tet_quality(positions_[at(k[0])], positions_[at(k[1])], positions_[at(k[2])], positions_[at(k[3])],
+                     weights_);
+}
+
+void Schedule::refresh(int32_t t) {
+  if (at(t) >= quality_.size()) quality_.resize(topology_.slot_count(), kInvalidQuality);
+  if (at(t) >= tet_tried_.size()) tet_tried_.resize(topology_.slot_count(), 0);
+  quality_[at(t)] = quality_of_slot(t);
+}
+
+void Schedule::stamp_star(const std::vector<int32_t>& star, uint64_t tick) {
+  for (const int32_t t : star)
+    for (const int32_t u : topology_.tet(t)) vertex_changed_[at(u)] = std::max(vertex_changed_[at(u)], tick);
+}
+
+std::vector<std::vector<int32_t>> Schedule::colour(const std::vector<int32_t>& vertices,
+                                                   std::vector<std::vector<int32_t>>& stars) const {
+  stars.assign(vertices.size(), {});
+  tbb::parallel_for(std::size_t{0}, vertices.size(), [&](std::size_t i) { topology_.star(vertices[i], stars[i]); });
+  // Greedy colouring: the colour of a tet's vertices is recorded per tet slot, so a vertex takes
+  // the smallest colour that no tet of its star has seen.
+  std::vector<std::vector<int32_t>> batches;
+  std::vector<uint64_t> seen(topology_.slot_count(), 0);  // bit c: colour c uses this tet (c < 64)
+  std::vector<int32_t> overflow;                          // vertices beyond 64 colours: one batch each
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    uint64_t used = 0;
+    for (const int32_t t : stars[i]) used |= seen[at(t)];
+    if (used == ~uint64_t{0}) {
+      overflow.push_back(static_cast<int32_t>(i));
+      continue;
+    }
+    const int c = __builtin_ctzll(~used);
+    if (static_cast<std::size_t>(c) >= batches.size()) batches.resize(static_cast<std::size_t>(c) + 1);
+    batches[static_cast<std::size_t>(c)].push_back(static_cast<int32_t>(i));
+    for (const int32_t t : stars[i]) seen[at(t)] |= uint64_t{1} << c;
+  }
+  for (const int32_t i : overflow) batches.push_back({i});
+  return batches;
+}
+
+int64_t Schedule::place_pending_vertices() {
+  if (!target_) return 0;
+  std::vector<int32_t> waiting;
+  for (std::size_t v = 0; v < pending_.size(); ++v)
+    if (pending_[v] != 0) waiting.push_back(static_cast<int32_t>(v));
+  if (waiting.empty()) return 0;
+  std::vector<std::vector<int32_t>> stars;
+  const auto batches = colour(waiting, stars);
+  const SmoothingWorld world{topology_, positions_, roles_, pending_, target_};
+  std::vector<uint8_t> outcome(waiting.size(), 0);
+  for (const auto& batch : batches)
+    tbb::parallel_for(std::size_t{0}, batch.size(), [&](std::size_t b) {
+      const auto i = at(batch[b]);
+      outcome[i] = static_cast<uint8_t>(place_pending(world, waiting[i], stars[i], weights_,
+                                                      params_.pending_floor_deg, 6));
+    });
+  int64_t changes = 0;
+  for (std::size_t i = 0; i < waiting.size(); ++i) {
+    if (outcome[i] == 0) continue;
+    ++changes;
+    if (outcome[i] == 2) {
+      pending_[at(waiting[i])] = 0;
+      ++stats_.pending_placed;
+    }
+    for (const int32_t t : stars[i]) {
+      refresh(t);
+      touched_.push_back(t);
+    }
+    stamp_star(stars[i], clock_);
+  }
+  ++clock_;
+  return changes;
+}
+
+int64_t Schedule::smooth_worklist() {
+  // The movable vertices of the worklist tets, worst incident quality first.
+  std::vector<std::pair<double, int32_t>> ranked;
+  for (const int32_t t : worklist_) {
+    if (!topology_.alive(t) || quality_[at(t)] >= params_.target_quality_deg) continue;
+    for (const int32_t v : topology_.tet(t))
+      if (roles_[at(v)] != VertexRole::fixed) ranked.emplace_back(quality_[at(t)], v);
+  }
+  std::sort(ranked.begin(), ranked.end());
+  std::vector<uint8_t> listed(positions_.size(), 0);
+  std::vector<int32_t> vertices;
+  for (const auto& [q, v] : ranked)
+    if (listed[at(v)] == 0) {
+      listed[at(v)] = 1;
+      if (vertex_changed_[at(v)] > vertex_tried_[at(v)]) vertices.push_back(v);
+    }
+  if (vertices.empty()) return 0;
+  std::vector<std::vector<int32_t>> stars;
+  const auto batches = colour(vertices, stars);
+  const SmoothingWorld world{topology_, positions_, roles_, pending_, target_};
+  std::vector<int32_t> moves(vertices.size(), 0);
+  for (const auto& batch : batches) {
+    const uint64_t tick = clock_++;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 8), [&](const tbb::blocked_range<std::size_t>& r) {
+      SmoothingScratch scratch;
+      for (std::size_t b = r.begin(); b != r.end(); ++b) {
+        const auto i = at(batch[b]);
+        const int32_t v = vertices[i];
+        const SmoothingVertex sv{v, roles_[at(v)], pending_[at(v)] != 0};
+        moves[i] = smooth_vertex(world, sv, stars[i], smoothing_, scratch).moves;
+        if (moves[i] > 0)
+          for (const int32_t t : stars[i]) quality_[at(t)] = quality_of_slot(t);
+      }
+    });
+    // Stamps after the batch: the neighbours of different vertices of a batch may coincide.
+    for (const int32_t b : batch) {
+      const auto i = at(b);
+      vertex_tried_[at(vertices[i])] = tick;
+      if (moves[i] == 0) continue;
+      stamp_star(stars[i], tick);
+      vertex_changed_[at(vertices[i])] = tick + 1;  // it may go on climbing next round
+    }
+  }
+  int64_t changes = 0;
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    if (moves[i] == 0) continue;
+    changes += moves[i];
+    ++stats_.vertices_smoothed;
+    touched_.insert(touched_.end(), stars[i].begin(), stars[i].end());
+  }
+  stats_.smoothing_moves += changes;
+  return changes;
+}
+
+int64_t Schedule::flip_worklist() {
+  std::vector<std::pair<double, int32_t>> ranked;
+  for (const int32_t t : worklist_)
+    if (topology_.alive(t) && quality_[at(t)] < params_.target_quality_deg) ranked.emplace_back(quality_[at(t)], t);
+  std::sort(ranked.begin(), ranked.end());
+  EdgeRemovalScratch scratch;
+  FlipPlan plan, best;
+  int64_t flips = 0;
+  if (tet_tried_.size() < topology_.slot_count()) tet_tried_.resize(topology_.slot_count(), 0);
+  for (const auto& [q0, t] : ranked) {
+    if (!topology_.alive(t) || quality_[at(t)] != q0) continue;  // removed or changed by an earlier flip
+    uint64_t changed = 0;
+    for (const int32_t v : topology_.tet(t)) changed = std::max(changed, vertex_changed_[at(v)]);
+    if (changed <= tet_tried_[at(t)]) continue;  // nothing around it changed since its last try
+    tet_tried_[at(t)] = clock_;
+    ++stats_.flip_attempts;
+    best = FlipPlan{};
+    auto consider = [&](const FlipPlan& p) {
+      if (p.quality_after <= p.quality_before + params_.min_improvement_deg) return;
+      if (best.kind == FlipKind::none || p.quality_after > best.quality_after) best = p;
+    };
+    const Tet tet = topology_.tet(t);
+    for (const auto& e : kEdgeWings)
+      if (plan_edge_removal(topology_, positions_, tet[at(e[0])], tet[at(e[1])], t, params_.max_ring,
+                            params_.boundary_flatness, weights_, scratch, plan))
+        consider(plan);
+    for (int corner = 0; corner < 4; ++corner)
+      if (plan_face_flip(topology_, positions_, t, corner, weights_, plan)) consider(plan);
+    if (best.kind == FlipKind::none) continue;
+    const std::vector<int32_t> added = apply_flip(topology_, best);
+    ++clock_;
+    for (const int32_t n : added) {
+      refresh(n);
+      touched_.push_back(n);
+      tet_tried_[at(n)] = 0;
+      for (const int32_t v : topology_.tet(n)) vertex_changed_[at(v)] = clock_;
+    }
+    if (best.kind == FlipKind::edge_removal)
+      ++(best.on_hull ? stats_.hull_edge_removals : stats_.edge_removals)[static_cast<std::size_t>(std::min(best.ring_size, 15))];
+    else ++stats_.flips_23;
+    ++flips;
+  }
+  ++clock_;
+  return flips;
+}
+
+void Schedule::rebuild_worklist(const std::vector<int32_t>& touched) {
+  std::vector<int32_t> next;
+  for (const int32_t t : worklist_)
+    if (topology_.alive(t) && quality_[at(t)] < params_.target_quality_deg) next.push_back(t);
+  for (const int32_t t : touched)
+    if (topology_.alive(t) && quality_[at(t)] < params_.target_quality_deg) next.push_back(t);
+  sort_unique(next);
+  worklist_ = std::move(next);
+}
+
+int Schedule::run() {
+  int rounds = 0;
+  for (; rounds < params_.max_rounds; ++rounds) {
+    touched_.clear();
+    int64_t changes = 0;
+    {
+      const Stopwatch watch(stats_.placement_seconds);
+      changes += place_pending_vertices();
+    }
+    rebuild_worklist(touched_);
+    if (params_.smoothing) {
+      const Stopwatch watch(stats_.smoothing_seconds);
+      changes += smooth_worklist();
+    }
+    rebuild_worklist(touched_);
+    if (params_.flips) {
+      const Stopwatch watch(stats_.flip_seconds);
+      changes += flip_worklist();
+    }
+    rebuild_worklist(touched_);
+    if (changes == 0) break;
+  }
+  return rounds;
+}
+
+}  // namespace tetpress::improve_detail

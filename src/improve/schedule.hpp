@@ -1,0 +1,62 @@
+// The worklist schedule of the improvement stage: rounds of placement, coloured parallel
+// smoothing and sequential flips over the tets below the quality target.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "improve/flips.hpp"
+#include "improve/smoothing.hpp"
+#include "improve/tet_topology.hpp"
+#include "tetpress/improve.hpp"
+
+namespace tetpress::improve_detail {
+
+class Schedule {
+ public:
+  // The mesh's positions are modified in place; its tets are read once (write_to gives them back).
+  Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const ImproveParams& params, ImproveStats& stats);
+
+  // Runs rounds until one improves nothing or max_rounds; returns the rounds run.
+  int run();
+  // The tets (and labels, cell data) after the flips, and the pending flags left.
+  void write_to(TetMesh& mesh) const { topology_.write_to(mesh); }
+  const std::vector<uint8_t>& pending() const { return pending_; }
+
+ private:
+  // Each returns how many changes it made.
+  int64_t place_pending_vertices();
+  int64_t smooth_worklist();
+  int64_t flip_worklist();
+
+  double quality_of_slot(int32_t t) const;
+  void refresh(int32_t t);  // q_ of slot t (growing q_ for new slots)
+  // Stars of `vertices` (one vector each) and a greedy colouring in the given order: vertices
+  // of one colour share no tet.
+  std::vector<std::vector<int32_t>> colour(const std::vector<int32_t>& vertices,
+                                           std::vector<std::vector<int32_t>>& stars) const;
+  void rebuild_worklist(const std::vector<int32_t>& touched);
+
+  TetTopology topology_;
+  std::vector<Vec3>& positions_;
+  std::vector<VertexRole> roles_;
+  std::vector<uint8_t> pending_;
+  const ConstraintFn& target_;
+  const ImproveParams& params_;
+  ImproveStats& stats_;
+  SmoothingParams smoothing_;
+  QualityWeights weights_;
+  std::vector<double> quality_;    // per slot (dead slots: stale)
+  std::vector<int32_t> worklist_;  // slots with q < target, ascending
+  std::vector<int32_t> touched_;   // slots changed this round
+  // Work is skipped where nothing changed since the last try. A tick counts every smoothing
+  // batch and every flip; a vertex is stamped with the tick of any change of its position, of
+  // a neighbour's position or of its incident tets.
+  uint64_t clock_ = 1;
+  std::vector<uint64_t> vertex_changed_;
+  std::vector<uint64_t> vertex_tried_;  // tick of its last smoothing
+  std::vector<uint64_t> tet_tried_;     // per slot: tick of its last flip attempt (0: never)
+  void stamp_star(const std::vector<int32_t>& star, uint64_t tick);
+};
+
+}  // namespace tetpress::improve_detail

@@ -1,0 +1,149 @@
+// Tet quality from the outward face normals (cos theta_ij = -n_k . n_l), the radius ratio, and
+// the analytic gradient of one dihedral angle (a wing corner turns its face about the edge).
+#include "improve/tet_quality.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace tetpress::improve_detail {
+namespace {
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+// Outward (unnormalised) normals of the faces opposite each corner of a positive tet; their
+// lengths are twice the face areas.
+std::array<Vec3, 4> face_normals(const std::array<Vec3, 4>& p) {
+  return {cross(p[2] - p[1], p[3] - p[1]), cross(p[3] - p[0], p[2] - p[0]), cross(p[1] - p[0], p[3] - p[0]),
+          cross(p[2] - p[0], p[1] - p[0])};
+}
+
+bool valid_volume(const std::array<Vec3, 4>& p) {
+  double longest2 = 0.0;
+  for (const auto& e : kEdgeWings) longest2 = std::max(longest2, squared_norm(p[e[1]] - p[e[0]]));
+  const double longest = std::sqrt(longest2);
+  return signed_volume6(p[0], p[1], p[2], p[3]) > 1e-12 * longest * longest2;
+}
+
+struct Extremes {
+  int min_edge = 0;  // index into kEdgeWings of the smallest angle
+  int max_edge = 0;  // of the largest
+  double min_deg = 0.0;
+  double max_deg = 0.0;
+};
+
+Extremes extreme_angles(const std::array<Vec3, 4>& unit_normal) {
+  Extremes x;
+  double hi = -2.0, lo = 2.0;  // cosines: the smallest angle has the largest cosine
+  for (int e = 0; e < 6; ++e) {
+    const auto& w = kEdgeWings[static_cast<std::size_t>(e)];
+    const double cosine = -dot(unit_normal[static_cast<std::size_t>(w[2])], unit_normal[static_cast<std::size_t>(w[3])]);
+    if (cosine > hi) {
+      hi = cosine;
+      x.min_edge = e;
+    }
+    if (cosine < lo) {
+      lo = cosine;
+      x.max_edge = e;
+    }
+  }
+  x.min_deg = std::acos(std::clamp(hi, -1.0, 1.0)) * kDegrees;
+  x.max_deg = std::acos(std::clamp(lo, -1.0, 1.0)) * kDegrees;
+  return x;
+}
+
+// d theta_e / d p[corner] in radians per length, for edge e = (i, j) with wings (k, l).
+Vec3 angle_gradient(const std::array<Vec3, 4>& p, const std::array<Vec3, 4>& normal, int e, int corner) {
+  const auto& [i, j, k, l] = kEdgeWings[static_cast<std::size_t>(e)];
+  const Vec3 edge = p[static_cast<std::size_t>(j)] - p[static_cast<std::size_t>(i)];
+  const double length2 = squared_norm(edge);
+  const double length = std::sqrt(length2);
+  // Wing k lies in the face opposite l: moving it along that face's outward normal opens the
+  // angle, at 1 / (its distance to the edge line) = |edge| / |N_l| radians per length.
+  const Vec3& nl = normal[static_cast<std::size_t>(l)];
+  const Vec3& nk = normal[static_cast<std::size_t>(k)];
+  const Vec3 gk = (length / squared_norm(nl)) * nl;
+  const Vec3 gl = (length / squared_norm(nk)) * nk;
+  if (corner == k) return gk;
+  if (corner == l) return gl;
+  const double sk = dot(p[static_cast<std::size_t>(k)] - p[static_cast<std::size_t>(i)], edge) / length2;
+  const double sl = dot(p[static_cast<std::size_t>(l)] - p[static_cast<std::size_t>(i)], edge) / length2;
+  if (corner == i) return -(1.0 - sk) * gk - (1.0 - sl) * gl;
+  return -sk * gk - sl * gl;  // corner == j
+}
+
+// 3 r_in / r_circ from the face normals (|N_m| = twice the face areas) and 6V > 0:
+// r_in = 3V / (sum of areas) = 6V / sum |N_m|; with b, c, d the edges from corner 0, the
+// circumcentre lies at (|b|^2 c x d + |c|^2 d x b + |d|^2 b x c) / (2 6V) from it.
+double radius_ratio(const std::array<Vec3, 4>& p, const std::array<double, 4>& normal_length, double volume6) {
+  const Vec3 b = p[1] - p[0], c = p[2] - p[0], d = p[3] - p[0];
+  const Vec3 offset = squared_norm(b) * cross(c, d) + squared_norm(c) * cross(d, b) + squared_norm(d) * cross(b, c);
+  const double inradius = volume6 / (normal_length[0] + normal_length[1] + normal_length[2] + normal_length[3]);
+  const double circumradius = norm(offset) / (2.0 * volume6);
+  return 3.0 * inradius / circumradius;
+}
+
+struct Terms {
+  Extremes angles;
+  double rr_term = std::numeric_limits<double>::infinity();  // rho * radius ratio
+  std::array<Vec3, 4> normal;
+};
+
+Terms terms_of(const std::array<Vec3, 4>& p, const QualityWeights& w) {
+  Terms t;
+  t.normal = face_normals(p);
+  std::array<Vec3, 4> unit;
+  std::array<double, 4> length{};
+  for (std::size_t m = 0; m < 4; ++m) {
+    length[m] = norm(t.normal[m]);
+    unit[m] = t.normal[m] / length[m];
+  }
+  t.angles = extreme_angles(unit);
+  if (w.radius_ratio > 0.0)
+    t.rr_term = w.radius_ratio * radius_ratio(p, length, signed_volume6(p[0], p[1], p[2], p[3]));
+  return t;
+}
+
+double combine(const Terms& t, const QualityWeights& w) {
+  double q = t.angles.min_deg;
+  if (w.max_angle > 0.0) q = std::min(q, w.max_angle * (180.0 - t.angles.max_deg));
+  return std::min(q, t.rr_term);
+}
+
+}  // namespace
+
+double tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const QualityWeights& w) {
+  const std::array<Vec3, 4> p{a, b, c, d};
+  if (!valid_volume(p)) return kInvalidQuality;
+  return combine(terms_of(p, w), w);
+}
+
+QualityGradient tet_quality_gradient(const std::array<Vec3, 4>& p, int corner, const QualityWeights& w) {
+  QualityGradient out;
+  if (!valid_volume(p)) return out;
+  const Terms t = terms_of(p, w);
+  out.quality = combine(t, w);
+  const double max_term = w.max_angle > 0.0 ? w.max_angle * (180.0 - t.angles.max_deg) : std::numeric_limits<double>::infinity();
+  if (t.rr_term <= out.quality && t.rr_term < t.angles.min_deg && t.rr_term < max_term) {
+    // The radius ratio limits: central differences, steps of 1e-6 of the longest edge.
+    double longest2 = 0.0;
+    for (const auto& e : kEdgeWings) longest2 = std::max(longest2, squared_norm(p[static_cast<std::size_t>(e[1])] - p[static_cast<std::size_t>(e[0])]));
+    const double h = 1e-6 * std::sqrt(longest2);
+    QualityWeights rr_only{0.0, w.radius_ratio};
+    for (int axis = 0; axis < 3; ++axis) {
+      std::array<Vec3, 4> plus = p, minus = p;
+      plus[static_cast<std::size_t>(corner)][axis] += h;
+      minus[static_cast<std::size_t>(corner)][axis] -= h;
+      if (!valid_volume(plus) || !valid_volume(minus)) return out;
+      out.gradient[axis] = (terms_of(plus, rr_only).rr_term - terms_of(minus, rr_only).rr_term) / (2.0 * h);
+    }
+  } else if (max_term < t.angles.min_deg) {
+    out.gradient = (-w.max_angle * kDegrees) * angle_gradient(p, t.normal, t.angles.max_edge, corner);
+  } else {
+    out.gradient = kDegrees * angle_gradient(p, t.normal, t.angles.min_edge, corner);
+  }
+  return out;
+}
+
+}  // namespace tetpress::improve_detail

@@ -1,0 +1,190 @@
+// Tests of improve_mesh: jittered Kuhn boxes (better, never inverted, hull and interfaces
+// kept, volume kept), the same bytes for any thread count, bad input, and a compressed model.
+#include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+
+#include "improve_support.hpp"
+#include "tetpress/distance.hpp"
+#include "tetpress/errors.hpp"
+#include "tetpress/improve.hpp"
+#include "tetpress/io.hpp"
+#include "tetpress/model_check.hpp"
+#include "tetpress/pipeline.hpp"
+#include "tetpress/quality.hpp"
+
+namespace tetpress {
+namespace {
+
+using improve_test::at;
+using improve_test::expect_valid;
+using improve_test::hull_faces;
+using improve_test::interface_faces;
+using improve_test::kuhn_box;
+using improve_test::total_volume;
+
+// Roles for a box: vertices on its sides fixed, the rest free.
+ImproveConstraints box_constraints(const TetMesh& mesh) {
+  Box3 box;
+  for (const Vec3& p : mesh.vertices) box.extend(p);
+  ImproveConstraints c;
+  c.role.assign(mesh.vertices.size(), VertexRole::free);
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Vec3& p = mesh.vertices[v];
+    for (int axis = 0; axis < 3; ++axis)
+      if (p[axis] == box.min[axis] || p[axis] == box.max[axis]) c.role[v] = VertexRole::fixed;
+  }
+  return c;
+}
+
+TEST(Improve, JitteredBoxGetsBetter) {
+  TetMesh mesh = kuhn_box(5, 5, 5, 0.45, 5);
+  const QualitySummary before = summarize_quality(mesh);
+  const double volume = total_volume(mesh);
+  const ImproveResult r = improve_mesh(mesh, box_constraints(mesh));
+  const QualitySummary after = summarize_quality(mesh);
+  expect_valid(mesh);
+  EXPECT_EQ(after.n_inverted + after.n_zero_volume + after.n_nonpositive, 0);
+  EXPECT_NEAR(r.stats.min_dihedral_before_deg, before.min_dihedral_deg, 1e-9);
+  EXPECT_NEAR(r.stats.min_dihedral_after_deg, after.min_dihedral_deg, 1e-9);
+  EXPECT_NEAR(r.stats.max_dihedral_after_deg, after.max_dihedral_deg, 1e-9);
+  EXPECT_GT(after.min_dihedral_deg, before.min_dihedral_deg + 10.0);
+  EXPECT_LT(after.max_dihedral_deg, before.max_dihedral_deg - 10.0);
+  EXPECT_GT(r.stats.min_quality_after_deg, r.stats.min_quality_before_deg);
+  EXPECT_LT(r.stats.worklist_after, r.stats.worklist_before);
+  EXPECT_GT(r.stats.smoothing_moves, 0);
+  EXPECT_EQ(r.stats.invalid_after, 0);
+  EXPECT_EQ(r.stats.tets_after, static_cast<int64_t>(mesh.tets.size()));
+  EXPECT_NEAR(total_volume(mesh), volume, 1e-9 * volume);
+  // Hull vertices fixed and the box faces flat: the hull stays the box surface.
+  for (const auto& [face, label] : hull_faces(mesh)) {
+    bool on_a_side = false;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double c = mesh.vertices[at(face[0])][axis];
+      if ((c == 0.0 || c == 5.0) && mesh.vertices[at(face[1])][axis] == c && mesh.vertices[at(face[2])][axis] == c)
+        on_a_side = true;
+    }
+    EXPECT_TRUE(on_a_side);
+  }
+}
+
+TEST(Improve, FlipsAndSmoothingEachHelp) {
+  const TetMesh start = kuhn_box(4, 4, 4, 0.45, 9);
+  ImproveParams flips_only;
+  flips_only.smoothing = false;
+  ImproveParams smoothing_only;
+  smoothing_only.flips = false;
+  TetMesh a = start, b = start;
+  const ImproveResult ra = improve_mesh(a, box_constraints(a), flips_only);
+  const ImproveResult rb = improve_mesh(b, box_constraints(b), smoothing_only);
+  int64_t removals = ra.stats.flips_23;
+  for (const int64_t n : ra.stats.edge_removals) removals += n;
+  EXPECT_GT(removals, 0);
+  EXPECT_EQ(ra.stats.smoothing_moves, 0);
+  EXPECT_GT(ra.stats.min_quality_after_deg, ra.stats.min_quality_before_deg);
+  expect_valid(a);
+  EXPECT_EQ(rb.stats.tets_after, rb.stats.tets_before);
+  EXPECT_GT(rb.stats.min_quality_after_deg, rb.stats.min_quality_before_deg);
+  expect_valid(b);
+}
+
+TEST(Improve, InterfacesAndLabelsAreKept) {
+  TetMesh mesh = kuhn_box(4, 3, 3, 0.45, 13);
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    Vec3 c;
+    for (const int32_t v : mesh.tets[t]) c += mesh.vertices[at(v)];
+    mesh.tet_region[t] = c.x / 4.0 < 2.0 ? 1 : 2;
+  }
+  const auto interfaces = interface_faces(mesh);
+  ASSERT_FALSE(interfaces.empty());
+  ImproveConstraints c = box_constraints(mesh);
+  for (const auto& [face, pair] : interfaces)
+    for (const int32_t v : face) c.role[at(v)] = VertexRole::fixed;  // interface vertices stay
+  double volume1 = 0.0;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    if (mesh.tet_region[t] == 1)
+      volume1 += signed_volume6(mesh.vertices[at(mesh.tets[t][0])], mesh.vertices[at(mesh.tets[t][1])],
+                                mesh.vertices[at(mesh.tets[t][2])], mesh.vertices[at(mesh.tets[t][3])]);
+  const ImproveResult r = improve_mesh(mesh, c);
+  EXPECT_GT(r.stats.min_quality_after_deg, r.stats.min_quality_before_deg);
+  expect_valid(mesh);
+  EXPECT_EQ(interface_faces(mesh), interfaces);
+  double after1 = 0.0;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    if (mesh.tet_region[t] == 1)
+      after1 += signed_volume6(mesh.vertices[at(mesh.tets[t][0])], mesh.vertices[at(mesh.tets[t][1])],
+                               mesh.vertices[at(mesh.tets[t][2])], mesh.vertices[at(mesh.tets[t][3])]);
+  EXPECT_NEAR(after1, volume1, 1e-9 * volume1);
+}
+
+TEST(Improve, SameResultForAnyThreadCount) {
+  const TetMesh start = kuhn_box(6, 5, 5, 0.45, 21);
+  TetMesh one = start, two = start;
+  {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    improve_mesh(one, box_constraints(one));
+  }
+  {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    improve_mesh(two, box_constraints(two));
+  }
+  EXPECT_EQ(one.tets, two.tets);
+  EXPECT_EQ(one.vertices, two.vertices);
+  EXPECT_EQ(one.tet_region, two.tet_region);
+}
+
+TEST(Improve, RejectsBadInput) {
+  TetMesh mesh = kuhn_box(2, 2, 2, 0.1, 1);
+  ImproveConstraints wrong_size;
+  wrong_size.role.assign(3, VertexRole::free);
+  EXPECT_THROW(improve_mesh(mesh, wrong_size), InvalidInput);
+  ImproveConstraints no_target;
+  no_target.role.assign(mesh.vertices.size(), VertexRole::surface);
+  EXPECT_THROW(improve_mesh(mesh, no_target), InvalidInput);
+  ImproveParams bad;
+  bad.max_ring = 2;
+  EXPECT_THROW(improve_mesh(mesh, {}, bad), InvalidInput);
+  TetMesh broken = mesh;
+  broken.tets[0][1] = -4;
+  EXPECT_THROW(improve_mesh(broken, {}), InvalidInput);
+}
+
+TEST(Improve, GoodMeshIsLeftAlone) {
+  TetMesh mesh = kuhn_box(3, 3, 3, 0.0, 1);  // Kuhn tets: q = 45 degrees
+  const TetMesh copy = mesh;
+  const ImproveResult r = improve_mesh(mesh, {});
+  EXPECT_EQ(r.stats.worklist_before, 0);
+  EXPECT_EQ(r.stats.smoothing_moves, 0);
+  EXPECT_EQ(mesh.vertices, copy.vertices);
+  EXPECT_EQ(mesh.tets, copy.tets);
+}
+
+// A real model compressed at level 12 (spot): the stage lifts the worst tet a long way and keeps
+// every surface vertex on the input.
+TEST(ImproveModel, CompressedSpot) {
+  BoundaryModel model = read_boundary_model({std::string(TETPRESS_DATA_DIR) + "/single/spot.obj"});
+  check_model(model);
+  MeshOptions options;
+  options.max_level = 12;
+  options.stop_after = PipelineStage::compress;
+  PipelineResult compressed = run_pipeline(model, options);
+  options.stop_after = PipelineStage::finish;
+  const PipelineResult improved = run_pipeline(model, options);
+  ASSERT_TRUE(improved.stats.improved);
+  const ImproveStats& s = improved.stats.improve;
+  const QualitySummary q = summarize_quality(improved.mesh);
+  EXPECT_EQ(q.n_inverted + q.n_zero_volume + q.n_nonpositive, 0);
+  EXPECT_NEAR(s.min_dihedral_before_deg, summarize_quality(compressed.mesh).min_dihedral_deg, 1e-9);
+  EXPECT_NEAR(s.min_dihedral_after_deg, q.min_dihedral_deg, 1e-9);
+  EXPECT_GE(q.min_dihedral_deg, 20.0);   // 13.7 after compression
+  EXPECT_LE(q.max_dihedral_deg, 135.0);  // 153.4 after compression
+  EXPECT_GT(s.pending_placed, s.pending / 2);
+  const BoundaryDistance distance(model);
+  double worst = 0.0;
+  for (std::size_t v = 0; v < improved.mesh.vertices.size(); ++v)
+    if (improved.arrived[v]) worst = std::max(worst, distance.nearest(improved.mesh.vertices[v]).distance);
+  EXPECT_LT(worst, 1e-9 * bounding_box(model).diagonal());
+}
+
+}  // namespace
+}  // namespace tetpress

@@ -1,0 +1,152 @@
+// Tests of TetTopology: face adjacency, stars, closed / open / interface edge rings with
+// their orientation, cavity replacement (a 3-2 flip by hand) and its refusals.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "improve/tet_topology.hpp"
+#include "improve_support.hpp"
+#include "tetpress/errors.hpp"
+
+namespace tetpress::improve_detail {
+namespace {
+
+using improve_test::at;
+using improve_test::edge_star;
+using improve_test::expect_valid;
+using improve_test::kuhn_box;
+using improve_test::regular_ring;
+
+TEST(TetTopology, NeighboursAcrossFaces) {
+  const TetMesh mesh = edge_star(regular_ring(3, 1.0));  // tets (0,1,2,3) (0,1,3,4) (0,1,4,2)
+  const TetTopology topology(mesh);
+  EXPECT_EQ(topology.live_count(), 3u);
+  // Tet 0 = (0, 1, 2, 3): across the face opposite corner 2 (vertex 2) lies tet 1 (0, 1, 3, 4);
+  // opposite corner 3 lies tet 2; the faces opposite vertices 0 and 1 are on the hull.
+  EXPECT_EQ(topology.neighbour(0, 2), 1);
+  EXPECT_EQ(topology.neighbour(0, 3), 2);
+  EXPECT_EQ(topology.neighbour(0, 0), kNoTet);
+  EXPECT_EQ(topology.neighbour(0, 1), kNoTet);
+  EXPECT_TRUE(topology.interior_face(0, 2));
+  EXPECT_FALSE(topology.interior_face(0, 0));
+}
+
+TEST(TetTopology, StarHasEveryIncidentTetOnce) {
+  const TetMesh mesh = kuhn_box(3, 3, 3, 0.0, 1);
+  const TetTopology topology(mesh);
+  std::vector<int32_t> star;
+  for (int32_t v = 0; v < static_cast<int32_t>(mesh.vertices.size()); ++v) {
+    topology.star(v, star);
+    std::vector<int32_t> expected;
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+      if (std::find(mesh.tets[t].begin(), mesh.tets[t].end(), v) != mesh.tets[t].end()) expected.push_back(static_cast<int32_t>(t));
+    std::sort(star.begin(), star.end());
+    EXPECT_EQ(star, expected) << "vertex " << v;
+  }
+}
+
+TEST(TetTopology, ClosedRingInOrder) {
+  TetMesh mesh = edge_star(regular_ring(5, 1.0));
+  const TetTopology topology(mesh);
+  EdgeRing ring;
+  topology.ring(0, 1, 3, ring);
+  EXPECT_EQ(ring.kind, RingKind::closed);
+  ASSERT_EQ(ring.tets.size(), 5u);
+  ASSERT_EQ(ring.apexes.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    const Vec3& a = mesh.vertices[0];
+    const Vec3& b = mesh.vertices[1];
+    EXPECT_GT(signed_volume6(a, b, mesh.vertices[at(ring.apexes[i])], mesh.vertices[at(ring.apexes[(i + 1) % 5])]), 0.0);
+    const Tet& t = mesh.tets[at(ring.tets[i])];
+    EXPECT_NE(std::find(t.begin(), t.end(), ring.apexes[i]), t.end());
+    EXPECT_NE(std::find(t.begin(), t.end(), ring.apexes[(i + 1) % 5]), t.end());
+  }
+  // The same ring from the other direction of the edge turns the other way.
+  topology.ring(1, 0, 0, ring);
+  EXPECT_EQ(ring.kind, RingKind::closed);
+  EXPECT_GT(signed_volume6(mesh.vertices[1], mesh.vertices[0], mesh.vertices[at(ring.apexes[0])],
+                           mesh.vertices[at(ring.apexes[1])]),
+            0.0);
+}
+
+TEST(TetTopology, OpenRingFromHullFaceToHullFace) {
+  TetMesh mesh = edge_star(regular_ring(6, 1.0));
+  mesh.tets.erase(mesh.tets.begin() + 2);  // (0, 1, 4, 5) gone: the edge is on the hull now
+  mesh.tet_region.pop_back();
+  const TetTopology topology(mesh);
+  EdgeRing ring;
+  for (int32_t start = 0; start < 5; ++start) {
+    topology.ring(0, 1, start, ring);
+    EXPECT_EQ(ring.kind, RingKind::open);
+    ASSERT_EQ(ring.tets.size(), 5u);
+    ASSERT_EQ(ring.apexes.size(), 6u);
+    EXPECT_EQ(ring.apexes.front(), 5);  // vertex of ring position 3: the hull face (0, 1, 5)
+    EXPECT_EQ(ring.apexes.back(), 4);   // ... and (0, 1, 4)
+    for (std::size_t i = 0; i + 1 < 6; ++i)
+      EXPECT_GT(signed_volume6(mesh.vertices[0], mesh.vertices[1], mesh.vertices[at(ring.apexes[i])],
+                               mesh.vertices[at(ring.apexes[i + 1])]),
+                0.0);
+  }
+}
+
+TEST(TetTopology, RingAcrossTwoLabelsIsAnInterface) {
+  TetMesh mesh = edge_star(regular_ring(4, 1.0));
+  mesh.tet_region = {1, 1, 2, 2};
+  const TetTopology topology(mesh);
+  EdgeRing ring;
+  topology.ring(0, 1, 0, ring);
+  EXPECT_EQ(ring.kind, RingKind::interface);
+  EXPECT_FALSE(topology.interior_face(0, 3));  // tets 0 and 3 have labels 1 and 2
+}
+
+TEST(TetTopology, ReplaceDoesAThreeTwoFlip) {
+  TetMesh mesh = edge_star(regular_ring(3, 1.0));
+  mesh.int_cell_data.push_back({"level", {4, 7, 5}});
+  TetTopology topology(mesh);
+  // The ring triangle (2, 3, 4) with the edge's ends: (r0, r1, r2, top) and (r0, r2, r1, bottom).
+  const std::vector<Tet> added{{2, 3, 4, 1}, {2, 4, 3, 0}};
+  const std::vector<int32_t> removed{0, 1, 2};
+  const std::vector<int32_t> slots = topology.replace(removed, added, 1);
+  EXPECT_EQ(slots.size(), 2u);
+  EXPECT_EQ(topology.live_count(), 2u);
+  TetMesh out = mesh;
+  topology.write_to(out);
+  ASSERT_EQ(out.tets.size(), 2u);
+  expect_valid(out);
+  EXPECT_NEAR(improve_test::total_volume(out), improve_test::total_volume(mesh), 1e-12);
+  EXPECT_EQ(improve_test::hull_faces(out).size(), 6u);
+  ASSERT_EQ(out.int_cell_data.size(), 1u);
+  EXPECT_EQ(out.int_cell_data[0].second, (std::vector<int32_t>{7, 7}));  // the largest of the removed
+  // Adjacency: the two new tets face each other across (2, 3, 4).
+  EXPECT_TRUE(topology.interior_face(slots[0], 3));
+  EXPECT_EQ(topology.tet_with_edge(0, 1), kNoTet);
+  EXPECT_NE(topology.tet_with_edge(2, 4), kNoTet);
+}
+
+TEST(TetTopology, ReplaceRefusesWhatDoesNotTileTheCavity) {
+  const TetMesh mesh = edge_star(regular_ring(3, 1.0));
+  {
+    TetTopology topology(mesh);
+    const std::vector<Tet> added{{2, 3, 4, 1}};  // half of it
+    EXPECT_THROW(topology.replace(std::vector<int32_t>{0, 1, 2}, added, 1), std::logic_error);
+  }
+  {
+    TetTopology topology(mesh);
+    const std::vector<Tet> added{{2, 3, 4, 1}, {2, 4, 3, 0}};
+    EXPECT_THROW(topology.replace(std::vector<int32_t>{0, 1}, added, 1), std::logic_error);  // tet 2 left
+  }
+}
+
+TEST(TetTopology, RejectsNonConformingInput) {
+  TetMesh mesh = edge_star(regular_ring(3, 1.0));
+  mesh.vertices.push_back({0, 0, 3});
+  mesh.tets.push_back({0, 1, 3, 5});  // a third tet on face (0, 1, 3)
+  mesh.tet_region.push_back(1);
+  EXPECT_THROW(TetTopology{mesh}, InvalidInput);
+  TetMesh bad = edge_star(regular_ring(3, 1.0));
+  bad.tets[0][0] = 99;
+  EXPECT_THROW(TetTopology{bad}, InvalidInput);
+}
+
+}  // namespace
+}  // namespace tetpress::improve_detail
