@@ -30,8 +30,9 @@
 //     faces, when it raises the minimum quality of the tets it replaces. Only edges whose ring
 //     is closed and of one label, and faces between two tets of one label, are flipped: no flip
 //     crosses the hull or a region interface, which stay exactly as they are.
-// New tets below the target join the worklist. The stage ends when a round improves nothing or
-// after max_rounds.
+// New tets below the target join the worklist. The stage ends when a round changes nothing,
+// when stall_rounds rounds in a row neither raise the worst quality nor shrink the worklist,
+// or after max_rounds.
 //
 // Fidelity: a surface vertex stays on its surface (every accepted position is a projection),
 // and only where every incident surface edge keeps its midpoint within
@@ -79,17 +80,34 @@ struct ImproveParams {
   double max_angle_weight = 0.5;     // w in q; 0: theta_min only
   double radius_ratio_weight = 250;  // rho in q, degrees per unit radius ratio; 0: no such term
   int max_rounds = 16;               // rounds of placement, smoothing and flips
+  int stall_rounds = 3;              // stop after this many rounds in a row that neither raise the
+  double stall_quality_deg = 0.01;   // worst q by this much nor shrink the worklist
   bool flips = true;                 // edge removal and 2-3 flips
   bool smoothing = true;             // vertex smoothing
   int max_ring = 10;                 // largest edge ring removed (n, >= 3)
   // Hull edges are removed (the 2-2 flip of two hull faces, with the tets beneath) only where
   // the two faces are flat within this fraction of the edge length (0: never); see flips.hpp.
-  double boundary_flatness = 0.05;
+  double boundary_flatness = 0.1;
+  // Vertex insertion: a worklist tet below insertion_below_deg that no flip improves has its
+  // edges split (longest first) at a new vertex, smoothed with its neighbours; kept only where
+  // the worst quality around rises.
+  bool insertion = true;
+  double insertion_below_deg = 25.0;
   int smoothing_iterations = 6;      // ascent steps per vertex per round
   int line_search_steps = 8;         // step halvings tried per ascent step
+  double active_window_deg = 0.5;    // smoothing: tets within this of the worst steer the step
   double feature_tolerance = 0.2;    // surface-edge midpoint distance allowed, times edge length
   double pending_floor_deg = 25.0;   // placement keeps the star above min(its quality, this)
   double min_improvement_deg = 1e-4; // a flip or a move must raise the local minimum this much
+};
+
+// What one round did.
+struct ImproveRound {
+  int64_t worklist = 0;        // tets below the target after the round
+  double min_quality = 0.0;    // the lowest q among them (the target when none)
+  int64_t placed = 0;          // pending vertices moved (all or part of the way)
+  int64_t smoothing_moves = 0;
+  int64_t flips = 0;
 };
 
 struct ImproveStats {
@@ -103,11 +121,13 @@ struct ImproveStats {
   int64_t worklist_after = 0;
   int64_t invalid_after = 0;  // tets that are not positive by the exact predicate (0 unless the input had some)
   int rounds = 0;
+  std::vector<ImproveRound> history;  // one per round
   // Flips: edge removals by ring size (index n = tets around the edge; [3] = 3-2, [4] = 4-4)
   // and 2-3 face flips.
   std::array<int64_t, 16> edge_removals{};
   std::array<int64_t, 16> hull_edge_removals{};  // the same for hull edges (by tets around them)
   int64_t flips_23 = 0;
+  std::array<int64_t, 2> edge_splits{};  // vertices inserted on interior / surface edges
   int64_t flip_attempts = 0;        // worklist tets tried
   int64_t smoothing_moves = 0;      // accepted ascent steps and centroid moves
   int64_t vertices_smoothed = 0;    // smoothing calls that moved their vertex
@@ -126,11 +146,15 @@ struct ImproveStats {
 struct ImproveResult {
   ImproveStats stats;
   std::vector<uint8_t> pending_left;  // per vertex: 1 when still pending after the stage
+  std::vector<VertexRole> roles;      // per vertex after the stage (inserted vertices included)
+  // Per inserted vertex (mesh.vertices index input count + i): the input vertex whose target
+  // it follows, -1 for a free one.
+  std::vector<int32_t> inserted_parent;
 };
 
-// Improves `mesh` in place: positions, tets (flipped tets take the label of the tets they
-// replace; int_cell_data values: the largest of theirs), the number of tets may change;
-// vertices are neither added nor removed. Deterministic for any thread count. Throws
+// Improves `mesh` in place: positions, tets (new tets take the label of the tets they replace;
+// int_cell_data values: the largest of theirs); the number of tets may change, and inserted
+// vertices are appended to mesh.vertices (none is removed). Deterministic for any thread count. Throws
 // InvalidInput for wrong sizes, out-of-range indices, a constrained vertex without a target
 // function, or bad parameters. Never makes the worst quality worse nor inverts a tet; the
 // inverted tets of an input (if any) are left as they are.

@@ -79,7 +79,7 @@ void check_inputs(const TetMesh& mesh, const ImproveConstraints& c, const Improv
       !(p.min_improvement_deg > 0.0) || !std::isfinite(p.pending_floor_deg))
     throw InvalidInput("improve: max_angle_weight, radius_ratio_weight and feature_tolerance must be >= 0, min_improvement_deg > 0, "
                        "target_quality_deg and pending_floor_deg finite");
-  if (p.max_rounds < 0 || p.smoothing_iterations < 0 || p.line_search_steps < 0 || p.max_ring < 3 || p.max_ring > 15)
+  if (p.max_rounds < 0 || p.stall_rounds < 1 || !(p.stall_quality_deg >= 0.0) || p.smoothing_iterations < 0 || p.line_search_steps < 0 || p.max_ring < 3 || p.max_ring > 15)
     throw InvalidInput("improve: rounds, iterations and steps must be >= 0 and max_ring in [3, 15]");
 }
 
@@ -103,6 +103,8 @@ ImproveResult improve_mesh(TetMesh& mesh, const ImproveConstraints& constraints,
   stats.rounds = schedule.run();
   schedule.write_to(mesh);
   result.pending_left = schedule.pending();
+  result.roles = schedule.roles();
+  result.inserted_parent = schedule.parents();
 
   const MeshFigures after = measure(mesh, params);
   stats.tets_after = static_cast<int64_t>(mesh.tets.size());
@@ -112,7 +114,7 @@ ImproveResult improve_mesh(TetMesh& mesh, const ImproveConstraints& constraints,
   stats.worklist_after = after.below_target;
   stats.invalid_after = after.not_positive;
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-    if (mesh.vertices[v] != original[v]) ++stats.vertices_moved;
+    if (v >= original.size() || mesh.vertices[v] != original[v]) ++stats.vertices_moved;
     if (result.pending_left[v] != 0 && constraints.target) {
       const Vec3 goal = constraints.target(static_cast<int32_t>(v), mesh.vertices[v]).closest;
       stats.max_pending_distance_after = std::max(stats.max_pending_distance_after, norm(goal - mesh.vertices[v]));

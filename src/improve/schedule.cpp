@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <limits>
 
 #include <tbb/blocked_range.h>
@@ -39,15 +40,18 @@ Schedule::Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const I
       positions_(mesh.vertices),
       roles_(constraints.role.empty() ? std::vector<VertexRole>(mesh.vertices.size(), VertexRole::free) : constraints.role),
       pending_(constraints.pending.empty() ? std::vector<uint8_t>(mesh.vertices.size(), 0) : constraints.pending),
-      target_(constraints.target),
+      user_target_(constraints.target),
       params_(params),
       stats_(stats) {
+  input_vertices_ = positions_.size();
+  if (user_target_) target_ = [this](int32_t v, const Vec3& p) { return user_target_(origin(v), p); };
   weights_ = {params.max_angle_weight, params.radius_ratio_weight};
   smoothing_.weight = weights_;
   smoothing_.iterations = params.smoothing_iterations;
   smoothing_.line_search_steps = params.line_search_steps;
   smoothing_.feature_tolerance = params.feature_tolerance;
   smoothing_.min_improvement = params.min_improvement_deg;
+  smoothing_.active_window = params.active_window_deg;
   vertex_changed_.assign(positions_.size(), 1);
   vertex_tried_.assign(positions_.size(), 0);
   quality_.resize(topology_.slot_count());
@@ -214,7 +218,10 @@ int64_t Schedule::flip_worklist() {
         consider(plan);
     for (int corner = 0; corner < 4; ++corner)
       if (plan_face_flip(topology_, positions_, t, corner, weights_, plan)) consider(plan);
-    if (best.kind == FlipKind::none) continue;
+    if (best.kind == FlipKind::none) {
+      if (params_.insertion && q0 < params_.insertion_below_deg && try_insertion(t)) ++flips;
+      continue;
+    }
     const std::vector<int32_t> added = apply_flip(topology_, best);
     ++clock_;
     for (const int32_t n : added) {
@@ -232,6 +239,116 @@ int64_t Schedule::flip_worklist() {
   return flips;
 }
 
+bool Schedule::try_insertion(int32_t t) {
+  // Edges longest first.
+  const Tet tet = topology_.tet(t);
+  std::array<std::pair<double, int>, 6> edges;
+  for (int e = 0; e < 6; ++e) {
+    const auto& w = kEdgeWings[static_cast<std::size_t>(e)];
+    edges[static_cast<std::size_t>(e)] = {-squared_norm(positions_[at(tet[at(w[0])])] - positions_[at(tet[at(w[1])])]), e};
+  }
+  std::sort(edges.begin(), edges.end());
+  const SmoothingWorld world{topology_, positions_, roles_, pending_, target_};
+  EdgeRing ring;
+  SplitPlan plan;
+  SmoothingScratch scratch;
+  std::vector<int32_t> star, region_before, region_after;
+  for (const auto& [length, e] : edges) {
+    const auto& w = kEdgeWings[static_cast<std::size_t>(e)];
+    const int32_t a = tet[at(w[0])], b = tet[at(w[1])];
+    const int32_t m = static_cast<int32_t>(positions_.size());
+    // An undone split may have put t's tets back in other slots: find the edge again.
+    const int32_t holder = topology_.alive(t) && topology_.tet(t) == tet ? t : topology_.tet_with_edge(a, b);
+    if (holder == kNoTet) continue;
+    if (!plan_edge_split(topology_, positions_, roles_, pending_, target_, a, b, holder, m, ring, plan)) continue;
+    // The vertices whose stars the edit touches and the worst quality around them before it.
+    std::vector<int32_t> around{a, b};
+    for (const int32_t r : plan.removed)
+      for (const int32_t u : topology_.tet(r)) around.push_back(u);
+    sort_unique(around);
+    region_before.clear();
+    for (const int32_t u : around) {
+      topology_.star(u, star);
+      region_before.insert(region_before.end(), star.begin(), star.end());
+    }
+    sort_unique(region_before);
+    double before = std::numeric_limits<double>::infinity();
+    for (const int32_t r : region_before) before = std::min(before, quality_[at(r)]);
+    std::vector<Tet> old_tets;
+    std::vector<int32_t> old_labels;
+    for (const int32_t r : plan.removed) {
+      old_tets.push_back(topology_.tet(r));
+      old_labels.push_back(topology_.label(r));
+    }
+    // Apply: the new vertex, its tets, then smooth it and its neighbours.
+    topology_.add_vertex();
+    positions_.push_back(plan.point);
+    roles_.push_back(plan.role);
+    pending_.push_back(0);
+    parent_.push_back(plan.parent < 0 ? -1 : origin(plan.parent));
+    vertex_changed_.push_back(clock_);
+    vertex_tried_.push_back(0);
+    const std::vector<int32_t> slots = topology_.replace(plan.removed, plan.added, plan.labels, plan.new_hull);
+    std::vector<std::pair<int32_t, Vec3>> moved;  // vertex, old position
+    auto smooth = [&](int32_t v) {
+      if (roles_[at(v)] == VertexRole::fixed) return;
+      topology_.star(v, star);
+      const Vec3 old = positions_[at(v)];
+      if (smooth_vertex(world, {v, roles_[at(v)], pending_[at(v)] != 0}, star, smoothing_, scratch).moves > 0)
+        moved.emplace_back(v, old);
+    };
+    smooth(m);
+    for (const int32_t u : around) smooth(u);
+    smooth(m);
+    around.push_back(m);
+    region_after.clear();
+    for (const int32_t u : around) {
+      topology_.star(u, star);
+      region_after.insert(region_after.end(), star.begin(), star.end());
+    }
+    sort_unique(region_after);
+    double after = std::numeric_limits<double>::infinity();
+    for (const int32_t r : region_after) after = std::min(after, quality_of_slot(r));
+    if (after > before + params_.min_improvement_deg) {
+      ++clock_;
+      for (const int32_t r : region_after) {
+        refresh(r);
+        touched_.push_back(r);
+      }
+      for (const int32_t u : around) {
+        topology_.star(u, star);
+        stamp_star(star, clock_);
+      }
+      for (const int32_t n : slots) tet_tried_[at(n)] = 0;
+      ++stats_.edge_splits[plan.role == VertexRole::free ? 0 : 1];
+      return true;
+    }
+    // Undo: positions, tets, the vertex.
+    for (auto it = moved.rbegin(); it != moved.rend(); ++it) positions_[at(it->first)] = it->second;
+    std::vector<std::array<int32_t, 3>> old_hull;
+    if (!plan.new_hull.empty()) {
+      for (const int32_t apex : {ring.apexes.front(), ring.apexes.back()}) {
+        std::array<int32_t, 3> f{a, b, apex};
+        std::sort(f.begin(), f.end());
+        old_hull.push_back(f);
+      }
+    }
+    const std::vector<int32_t> restored = topology_.replace(slots, old_tets, old_labels, old_hull);
+    for (const int32_t r : restored) {
+      refresh(r);
+      touched_.push_back(r);
+    }
+    topology_.remove_last_vertex();
+    positions_.pop_back();
+    roles_.pop_back();
+    pending_.pop_back();
+    parent_.pop_back();
+    vertex_changed_.pop_back();
+    vertex_tried_.pop_back();
+  }
+  return false;
+}
+
 void Schedule::rebuild_worklist(const std::vector<int32_t>& touched) {
   std::vector<int32_t> next;
   for (const int32_t t : worklist_)
@@ -244,25 +361,41 @@ void Schedule::rebuild_worklist(const std::vector<int32_t>& touched) {
 
 int Schedule::run() {
   int rounds = 0;
+  double best_min = -std::numeric_limits<double>::infinity();
+  int64_t best_worklist = std::numeric_limits<int64_t>::max();
+  int stalled = 0;
   for (; rounds < params_.max_rounds; ++rounds) {
     touched_.clear();
-    int64_t changes = 0;
+    ImproveRound round;
     {
       const Stopwatch watch(stats_.placement_seconds);
-      changes += place_pending_vertices();
+      round.placed = place_pending_vertices();
     }
     rebuild_worklist(touched_);
     if (params_.smoothing) {
       const Stopwatch watch(stats_.smoothing_seconds);
-      changes += smooth_worklist();
+      round.smoothing_moves = smooth_worklist();
     }
     rebuild_worklist(touched_);
     if (params_.flips) {
       const Stopwatch watch(stats_.flip_seconds);
-      changes += flip_worklist();
+      round.flips = flip_worklist();
     }
     rebuild_worklist(touched_);
-    if (changes == 0) break;
+    round.worklist = static_cast<int64_t>(worklist_.size());
+    round.min_quality = params_.target_quality_deg;
+    for (const int32_t t : worklist_) round.min_quality = std::min(round.min_quality, quality_[at(t)]);
+    stats_.history.push_back(round);
+    if (round.placed + round.smoothing_moves + round.flips == 0) break;
+    // Stop when neither the worst quality nor the worklist has improved for a while.
+    const bool better = round.min_quality > best_min + params_.stall_quality_deg || round.worklist < best_worklist;
+    best_min = std::max(best_min, round.min_quality);
+    best_worklist = std::min(best_worklist, round.worklist);
+    stalled = better ? 0 : stalled + 1;
+    if (stalled >= params_.stall_rounds) {
+      ++rounds;
+      break;
+    }
   }
   return rounds;
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "improve/flips.hpp"
+#include "improve/insertion.hpp"
 #include "improve/smoothing.hpp"
 #include "improve/tet_topology.hpp"
 #include "tetpress/improve.hpp"
@@ -22,12 +23,22 @@ class Schedule {
   // The tets (and labels, cell data) after the flips, and the pending flags left.
   void write_to(TetMesh& mesh) const { topology_.write_to(mesh); }
   const std::vector<uint8_t>& pending() const { return pending_; }
+  const std::vector<VertexRole>& roles() const { return roles_; }
+  // Per vertex added by insertion (index input vertex count + i): the vertex whose target it
+  // follows (-1 for a free vertex).
+  const std::vector<int32_t>& parents() const { return parent_; }
 
  private:
   // Each returns how many changes it made.
   int64_t place_pending_vertices();
   int64_t smooth_worklist();
   int64_t flip_worklist();
+  // Splits an edge of t where that, with the new vertex and its neighbours smoothed, raises the
+  // worst quality around it; undone otherwise. Returns whether it kept one.
+  bool try_insertion(int32_t t);
+  int32_t origin(int32_t v) const {  // the vertex whose target v follows
+    return static_cast<std::size_t>(v) < input_vertices_ ? v : parent_[static_cast<std::size_t>(v) - input_vertices_];
+  }
 
   double quality_of_slot(int32_t t) const;
   void refresh(int32_t t);  // q_ of slot t (growing q_ for new slots)
@@ -41,7 +52,10 @@ class Schedule {
   std::vector<Vec3>& positions_;
   std::vector<VertexRole> roles_;
   std::vector<uint8_t> pending_;
-  const ConstraintFn& target_;
+  const ConstraintFn& user_target_;
+  ConstraintFn target_;  // user_target_ seen through origin()
+  std::size_t input_vertices_ = 0;
+  std::vector<int32_t> parent_;
   const ImproveParams& params_;
   ImproveStats& stats_;
   SmoothingParams smoothing_;

@@ -182,8 +182,27 @@ bool TetTopology::interior_face(int32_t t, int i) const {
   return n != kNoTet && label(n) == label(t);
 }
 
+int32_t TetTopology::add_vertex() {
+  vertex_tet_.push_back(kNoTet);
+  return static_cast<int32_t>(vertex_tet_.size() - 1);
+}
+
+void TetTopology::remove_last_vertex() {
+  if (vertex_tet_.empty() || (vertex_tet_.back() != kNoTet && alive(vertex_tet_.back()) &&
+                              corner_of(tet(vertex_tet_.back()), static_cast<int32_t>(vertex_tet_.size() - 1)) >= 0))
+    throw std::logic_error("improve: removing a vertex that still has tets");
+  vertex_tet_.pop_back();
+}
+
 std::vector<int32_t> TetTopology::replace(std::span<const int32_t> removed, std::span<const Tet> added, int32_t label,
                                           std::span<const std::array<int32_t, 3>> new_hull) {
+  const std::vector<int32_t> labels(added.size(), label);
+  return replace(removed, added, labels, new_hull);
+}
+
+std::vector<int32_t> TetTopology::replace(std::span<const int32_t> removed, std::span<const Tet> added,
+                                          std::span<const int32_t> labels, std::span<const std::array<int32_t, 3>> new_hull) {
+  if (labels.size() != added.size()) throw std::logic_error("improve: one label per new tet");
   // The faces of the cavity's boundary and the tets beyond them.
   struct Outside {
     Face face;
@@ -226,7 +245,7 @@ std::vector<int32_t> TetTopology::replace(std::span<const int32_t> removed, std:
     const auto u = static_cast<std::size_t>(s);
     tets_[u] = t;
     neighbour_[u] = {kNoTet, kNoTet, kNoTet, kNoTet};
-    label_[u] = label;
+    label_[u] = labels[slots.size()];
     alive_[u] = 1;
     for (std::size_t d = 0; d < cell_data_.size(); ++d) cell_data_[d][u] = data_max[d];
     slots.push_back(s);
@@ -267,11 +286,36 @@ std::vector<int32_t> TetTopology::replace(std::span<const int32_t> removed, std:
       throw std::logic_error("improve: the new tets leave a cavity face uncovered");
   for (std::size_t x = 0; x < slots.size(); ++x)
     for (const int32_t v : added[x]) vertex_tet_[static_cast<std::size_t>(v)] = slots[x];
-  // Flips keep every vertex of the cavity (a vertex with no new tet would be lost).
+  // Every vertex of the cavity keeps a tet (a vertex with none would be lost), except a vertex
+  // that the new tets leave out on purpose: the caller removes it (remove_last_vertex).
   for (const int32_t v : old_vertices)
-    if (const int32_t t = vertex_tet_[static_cast<std::size_t>(v)]; !alive(t) || corner_of(tet(t), v) < 0)
-      throw std::logic_error("improve: a flip removed every tet of a vertex");
+    if (const int32_t t = vertex_tet_[static_cast<std::size_t>(v)]; !alive(t) || corner_of(tet(t), v) < 0) {
+      if (static_cast<std::size_t>(v) + 1 != vertex_tet_.size())
+        throw std::logic_error("improve: a flip removed every tet of a vertex");
+      vertex_tet_[static_cast<std::size_t>(v)] = kNoTet;
+    }
   return slots;
+}
+
+void TetTopology::check() const {
+  for (std::size_t t = 0; t < tets_.size(); ++t) {
+    if (alive_[t] == 0) continue;
+    for (int i = 0; i < 4; ++i) {
+      const int32_t n = neighbour_[t][static_cast<std::size_t>(i)];
+      if (n == kNoTet) continue;
+      if (!alive(n)) throw std::logic_error(fmt::format("improve: tet {} has a removed neighbour {}", t, n));
+      const Face f = face_of(tets_[t], i);
+      bool back = false;
+      for (int j = 0; j < 4; ++j)
+        if (face_of(tet(n), j) == f && neighbour(n, j) == static_cast<int32_t>(t)) back = true;
+      if (!back) throw std::logic_error(fmt::format("improve: tets {} and {} disagree on their face", t, n));
+    }
+  }
+  for (std::size_t v = 0; v < vertex_tet_.size(); ++v) {
+    const int32_t t = vertex_tet_[v];
+    if (t != kNoTet && (!alive(t) || corner_of(tet(t), static_cast<int32_t>(v)) < 0))
+      throw std::logic_error(fmt::format("improve: vertex {} points at tet {} without it", v, t));
+  }
 }
 
 void TetTopology::write_to(TetMesh& mesh) const {

@@ -67,6 +67,18 @@ class TetTopology {
   // a fixed order). Throws std::logic_error when `added` does not tile the cavity.
   std::vector<int32_t> replace(std::span<const int32_t> removed, std::span<const Tet> added, int32_t label,
                                std::span<const std::array<int32_t, 3>> new_hull = {});
+  // The same with one label per added tet.
+  std::vector<int32_t> replace(std::span<const int32_t> removed, std::span<const Tet> added,
+                               std::span<const int32_t> labels, std::span<const std::array<int32_t, 3>> new_hull);
+
+  // A new vertex (no tet yet; give it tets with replace) and its index; the last one added
+  // and no longer used may be taken back.
+  int32_t add_vertex();
+  void remove_last_vertex();
+
+  // Throws std::logic_error unless every live tet's neighbours are live, share the face and
+  // point back, and every vertex's tet_of holds it (for tests; O(tets)).
+  void check() const;
 
   // The live tets, in slot order, as `mesh`'s tets, tet_region and int_cell_data.
   void write_to(TetMesh& mesh) const;

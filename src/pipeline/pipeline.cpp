@@ -494,6 +494,12 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
       throw MeshingFailed(fmt::format("the improvement stage left {} tets that are not positively oriented",
                                       improved.stats.invalid_after));
     for (std::size_t v = 0; v < n; ++v) result.arrived[v] = result.marked[v] && !improved.pending_left[v] ? 1 : 0;
+    // Inserted vertices: on their target when constrained.
+    for (std::size_t v = n; v < result.mesh.vertices.size(); ++v) {
+      const uint8_t on_target = improved.roles[v] != VertexRole::free ? 1 : 0;
+      result.marked.push_back(on_target);
+      result.arrived.push_back(on_target);
+    }
     stats.improved = true;
     stats.improve_target_deg = options.improve.target_quality_deg;
     stats.improve = improved.stats;

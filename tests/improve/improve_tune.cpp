@@ -104,6 +104,11 @@ int main(int argc, char** argv) {
     else if (key == "feature") params.feature_tolerance = value;
     else if (key == "floor") params.pending_floor_deg = value;
     else if (key == "flat") params.boundary_flatness = value;
+    else if (key == "stall") params.stall_rounds = static_cast<int>(value);
+    else if (key == "window") params.active_window_deg = value;
+    else if (key == "insertion") params.insertion = value != 0.0;
+    else if (key == "insert_below") params.insertion_below_deg = value;
+    else if (key == "improvement") params.min_improvement_deg = value;
     else if (key == "out") output = text;
     else {
       std::fprintf(stderr, "unknown key %s\n", key.c_str());
@@ -159,6 +164,11 @@ int main(int argc, char** argv) {
              s.seconds, s.placement_seconds, s.smoothing_seconds, s.flip_seconds, s.rounds, removals, by_ring, s.flips_23,
              s.flip_attempts, s.smoothing_moves, s.vertices_smoothed, s.pending, s.pending_placed,
              s.max_pending_distance_after, c.pipeline_seconds);
+  fmt::print("  inserted: {} interior, {} surface\n", s.edge_splits[0], s.edge_splits[1]);
+  fmt::print("  rounds (worklist/min q/placed/moves/flips):");
+  for (const ImproveRound& r : s.history)
+    fmt::print(" {}/{:.2f}/{}/{}/{}", r.worklist, r.min_quality, r.placed, r.smoothing_moves, r.flips);
+  fmt::print("\n");
   fmt::print("  per-tet min dihedral < 5/10/15/20: {} {} {} {}; max > 160: {}\n", q.n_min_dihedral_below[0],
              q.n_min_dihedral_below[1], q.n_min_dihedral_below[2], q.n_min_dihedral_below[3], q.n_max_dihedral_above_160);
   // The worst tets: min dihedral / max dihedral / radius ratio and the roles of their corners
@@ -185,6 +195,10 @@ int main(int argc, char** argv) {
     std::string roles;
     for (const int32_t v : k) {
       const auto u = static_cast<std::size_t>(v);
+      if (u >= n) {
+        roles += result.roles[u] == VertexRole::free ? 'f' : 'n';
+        continue;
+      }
       roles += result.pending_left[u] ? 'P' : (constraints.role[u] == VertexRole::surface ? (c.arrived[u] ? 'S' : 's') : 'F');
     }
     fmt::print(" {:.1f}/{:.1f}/{:.3f}{}", m.min_dihedral_deg, m.max_dihedral_deg, m.radius_ratio, roles);
