@@ -16,7 +16,7 @@ tetpress="$build/apps/tetpress/tetpress"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-printf '%-14s %-6s %9s %8s %8s %8s %8s %8s %8s %9s %8s %7s %7s\n' model edge tets grid_s dmesh_s comp_s finish_s total_s wall_s tets/s B/tet min_deg max_deg
+printf '%-14s %-6s %9s %8s %8s %8s %8s %8s %8s %9s %8s %7s %7s\n' model edge tets grid_s dmesh_s comp_s impr_s total_s wall_s tets/s B/tet min_deg max_deg
 for entry in "${cases[@]}"; do
   model="${entry%%:*}"
   edge="${entry##*:}"
@@ -28,7 +28,7 @@ import json, sys
 r = json.load(open(sys.argv[1])); name, edge, wall, rss_kb = sys.argv[2], sys.argv[3], float(sys.argv[4]), int(sys.argv[5])
 s = r["seconds"]; q = r["quality"]; tets = q["tets"]
 print(f"{name:<14} {edge:<6} {tets:>9} {s.get('grid', 0):>8.2f} {s.get('dmesh', 0):>8.2f} {s.get('compress', 0):>8.2f} "
-      f"{s.get('finish', 0):>8.2f} {r['total_seconds']:>8.2f} {wall:>8.2f} {tets / r['total_seconds']:>9.0f} "
+      f"{s.get('improve', 0):>8.2f} {r['total_seconds']:>8.2f} {wall:>8.2f} {tets / r['total_seconds']:>9.0f} "
       f"{rss_kb * 1024 / tets:>8.0f} {q['min_dihedral_deg']:>7.2f} {q['max_dihedral_deg']:>7.2f}")
 PY
 done

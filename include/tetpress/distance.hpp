@@ -112,6 +112,10 @@ class BoundaryDistance {
 
   // The nearest point on any triangle, and the region containing p.
   NearestResult nearest(const Vec3& p) const;
+  // nearest() and nearest_between() without the side: region is -1. For callers that need
+  // only the closest point (projections), which the side test would cost several times over.
+  NearestResult closest(const Vec3& p) const;
+  NearestResult closest_between(const Vec3& p, int32_t a, int32_t b) const;
   // The nearest point on the triangles whose unordered region pair is {a, b}.
   NearestResult nearest_between(const Vec3& p, int32_t a, int32_t b) const;
   // True when some triangle lies within `radius` of p (closed: distance <= radius).

@@ -522,6 +522,34 @@ NearestResult BoundaryDistance::nearest(const Vec3& p) const {
   return out;
 }
 
+NearestResult BoundaryDistance::closest(const Vec3& p) const {
+  const Candidate c = impl_->search(p, -1);
+  NearestResult out;
+  out.distance = c.triangle < 0 ? inf : std::sqrt(c.d2);
+  out.closest = c.r.closest;
+  out.triangle = c.triangle;
+  out.feature = c.r.feature;
+  out.region = -1;
+  return out;
+}
+
+NearestResult BoundaryDistance::closest_between(const Vec3& p, int32_t a, int32_t b) const {
+  const Impl& m = *impl_;
+  NearestResult out;
+  out.distance = inf;
+  out.region = -1;
+  const std::pair<int32_t, int32_t> key{std::min(a, b), std::max(a, b)};
+  const auto it = std::lower_bound(m.pairs.begin(), m.pairs.end(), key);
+  if (it == m.pairs.end() || *it != key) return out;
+  const Candidate c = m.search(p, static_cast<int32_t>(it - m.pairs.begin()));
+  if (c.triangle < 0) return out;
+  out.distance = std::sqrt(c.d2);
+  out.closest = c.r.closest;
+  out.triangle = c.triangle;
+  out.feature = c.r.feature;
+  return out;
+}
+
 NearestResult BoundaryDistance::nearest_between(const Vec3& p, int32_t a, int32_t b) const {
   const Impl& m = *impl_;
   NearestResult out;

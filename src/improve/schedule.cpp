@@ -113,10 +113,14 @@ int64_t Schedule::place_pending_vertices() {
   const SmoothingWorld world{topology_, positions_, roles_, pending_, target_};
   std::vector<uint8_t> outcome(waiting.size(), 0);
   for (const auto& batch : batches)
-    tbb::parallel_for(std::size_t{0}, batch.size(), [&](std::size_t b) {
-      const auto i = at(batch[b]);
-      outcome[i] = static_cast<uint8_t>(place_pending(world, waiting[i], stars[i], weights_,
-                                                      params_.pending_floor_deg, 6));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 8), [&](const tbb::blocked_range<std::size_t>& r) {
+      SmoothingScratch scratch;
+      for (std::size_t b = r.begin(); b != r.end(); ++b) {
+        const auto i = at(batch[b]);
+        const int32_t v = waiting[i];
+        outcome[i] = static_cast<uint8_t>(
+            place_pending(world, v, roles_[at(v)], stars[i], smoothing_, params_.pending_floor_deg, 6, scratch));
+      }
     });
   int64_t changes = 0;
   for (std::size_t i = 0; i < waiting.size(); ++i) {

@@ -259,20 +259,30 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
   return outcome;
 }
 
-int place_pending(const SmoothingWorld& w, int32_t v, std::span<const int32_t> star, const QualityWeights& weight, double floor,
-                  int fractions) {
+int place_pending(const SmoothingWorld& w, int32_t v, VertexRole role, std::span<const int32_t> star,
+                  const SmoothingParams& params, double floor, int fractions, SmoothingScratch& scratch) {
   const Vec3 x = w.positions[at(v)];
   const Vec3 goal = w.target(v, x).closest;
   if (goal == x) return 2;
+  const QualityWeights& weight = params.weight;
   const double q0 = star_quality(w, v, star, x, weight, -std::numeric_limits<double>::infinity());
   const double threshold = std::min(q0, floor);
-  double fraction = 1.0;
-  for (int k = 0; k < fractions; ++k, fraction *= 0.5) {
-    const Vec3 y = k == 0 ? goal : x + fraction * (goal - x);
+  // The whole way, then (a surface or curve vertex) the best place near it on its target.
+  const double at_goal = star_quality(w, v, star, goal, weight, -std::numeric_limits<double>::infinity());
+  if (at_goal != kInvalidQuality) {
+    w.positions[at(v)] = goal;
+    double q = at_goal;
+    if (q < threshold && role != VertexRole::fixed) q = smooth_vertex(w, {v, role, false}, star, params, scratch).quality_after;
+    if (q >= threshold) return 2;
+    w.positions[at(v)] = x;
+  }
+  double fraction = 0.5;
+  for (int k = 1; k < fractions; ++k, fraction *= 0.5) {
+    const Vec3 y = x + fraction * (goal - x);
     const double q = star_quality(w, v, star, y, weight, -std::numeric_limits<double>::infinity());
     if (q != kInvalidQuality && q >= threshold) {
       w.positions[at(v)] = y;
-      return k == 0 ? 2 : 1;
+      return 1;
     }
   }
   return 0;

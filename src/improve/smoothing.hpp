@@ -58,11 +58,12 @@ struct SmoothingOutcome {
 SmoothingOutcome smooth_vertex(const SmoothingWorld& world, const SmoothingVertex& vertex, std::span<const int32_t> star,
                                const SmoothingParams& params, SmoothingScratch& scratch);
 
-// Moves a pending vertex toward its target: the whole way, else 1/2, 1/4, ... (`fractions`
-// tries), the first position whose star quality is at least min(its quality now, floor).
+// Moves a pending vertex toward its target: the whole way (then, for a surface or curve
+// vertex, smoothed on its target from there), else 1/2, 1/4, ... of the way (`fractions` tries
+// in all), the first position whose star quality is at least min(its quality now, floor).
 // Returns 2 when it reached the target, 1 when it moved part of the way, 0 otherwise.
-int place_pending(const SmoothingWorld& world, int32_t vertex, std::span<const int32_t> star, const QualityWeights& weight,
-                  double floor, int fractions);
+int place_pending(const SmoothingWorld& world, int32_t vertex, VertexRole role, std::span<const int32_t> star,
+                  const SmoothingParams& params, double floor, int fractions, SmoothingScratch& scratch);
 
 // The point of the convex hull of `points` (at most 6 are used) nearest to the origin.
 Vec3 min_norm_point(std::span<const Vec3> points);

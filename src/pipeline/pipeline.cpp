@@ -188,8 +188,12 @@ class RegionTargets {
     const uint64_t mask = labels_[static_cast<std::size_t>(vertex)];
     if (std::popcount(mask) == 2 && has_pair(mask)) {
       const int32_t a = std::countr_zero(mask), b = 63 - std::countl_zero(mask);
+      if (direction != nullptr) {  // a projection: no side needed
+        const NearestResult r = distance_.closest_between(p, a, b);
+        *direction = triangle_normal(r.triangle);
+        return {r.closest, r.distance, false};
+      }
       const NearestResult r = distance_.nearest_between(p, a, b);
-      if (direction != nullptr) *direction = triangle_normal(r.triangle);
       return {r.closest, r.region == b ? -r.distance : r.distance, false};
     }
     if (has_junction_point(mask)) {  // four or more labels where four or more regions meet
@@ -481,7 +485,7 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
       }
     }
     constraints.target = [&](int32_t, const Vec3& p) {
-      const NearestResult nearest = hull_distance->nearest(p);
+      const NearestResult nearest = hull_distance->closest(p);
       const Triangle& t = hull.triangles[static_cast<std::size_t>(nearest.triangle)];
       const auto& x = hull.vertices;
       return ConstraintPoint{nearest.closest,

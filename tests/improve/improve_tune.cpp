@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
       constraints.pending[v] = c.arrived[v] ? 0 : 1;
     }
   constraints.target = [&](int32_t, const Vec3& p) {
-    const NearestResult r = distance.nearest(p);
+    const NearestResult r = distance.closest(p);
     const Triangle& t = model.triangles[static_cast<std::size_t>(r.triangle)];
     const auto& x = model.vertices;
     return ConstraintPoint{r.closest, normalized(triangle_area_vector(x[static_cast<std::size_t>(t[0])],

@@ -199,12 +199,13 @@ TEST(Smoothing, PendingVertexNeverMovesAwayFromItsTarget) {
 TEST(Placement, HaltedVertexGoesToItsTargetWhenTheStarAllows) {
   const ConstraintFn plane = [](int32_t, const Vec3& p) { return ConstraintPoint{{p.x, p.y, 0.0}, {0, 0, 1}}; };
   World w(double_cone({0.0, 0.0, 0.2}, regular_ring(6, 1.0)), plane);
-  EXPECT_EQ(place_pending(w.view(), 0, w.star, QualityWeights{}, 15.0, 6), 2);
+  SmoothingScratch scratch;
+  EXPECT_EQ(place_pending(w.view(), 0, VertexRole::surface, w.star, params(), 15.0, 6, scratch), 2);
   EXPECT_EQ(w.mesh.vertices[0], (Vec3{0, 0, 0}));
   // A target that would flatten the star (the apex plane z = 1) is reached only part way.
   const ConstraintFn high = [](int32_t, const Vec3& p) { return ConstraintPoint{{p.x, p.y, 0.98}, {0, 0, 1}}; };
   World h(double_cone({0.0, 0.0, 0.2}, regular_ring(6, 1.0)), high);
-  const int outcome = place_pending(h.view(), 0, h.star, QualityWeights{}, 15.0, 6);
+  const int outcome = place_pending(h.view(), 0, VertexRole::surface, h.star, params(), 15.0, 6, scratch);
   EXPECT_LT(h.mesh.vertices[0].z, 0.98);
   if (outcome == 1) {
     EXPECT_GT(h.mesh.vertices[0].z, 0.2);

@@ -12,6 +12,7 @@ namespace tetpress::improve_detail {
 namespace {
 
 constexpr QualityWeights kAngles{0.5, 0.0};  // dihedral terms only
+constexpr double kAcos = 2e-6;                // degrees: the stage's acos is good to 2e-8 radians
 constexpr QualityWeights kDefault{};
 
 std::array<Vec3, 4> regular() {
@@ -20,10 +21,10 @@ std::array<Vec3, 4> regular() {
 
 TEST(TetQuality, RegularTetIsLimitedByItsLargestAngle) {
   const double theta = std::acos(1.0 / 3.0) * 180.0 / M_PI;  // 70.53 degrees, all six
-  EXPECT_NEAR(tet_quality(regular(), kAngles), 0.5 * (180.0 - theta), 1e-9);
-  EXPECT_NEAR(tet_quality(regular(), {0.0, 0.0}), theta, 1e-9);
+  EXPECT_NEAR(tet_quality(regular(), kAngles), 0.5 * (180.0 - theta), kAcos);
+  EXPECT_NEAR(tet_quality(regular(), {0.0, 0.0}), theta, kAcos);
   // Radius ratio 1: the term is rho and does not limit.
-  EXPECT_NEAR(tet_quality(regular(), {0.0, 250.0}), theta, 1e-9);
+  EXPECT_NEAR(tet_quality(regular(), {0.0, 250.0}), theta, kAcos);
   EXPECT_NEAR(tet_quality(regular(), {0.0, 50.0}), 50.0, 1e-9);
 }
 
@@ -31,8 +32,8 @@ TEST(TetQuality, KuhnTet) {
   // Dihedral angles 45, 60 and 90 degrees: q = min(45, 0.5 (180 - 90)) = 45; radius ratio
   // 3 r_in / r_circ with r_in = 3V / area = 0.5 / (1 + sqrt 2), r_circ = sqrt(3) / 2: 0.717.
   const std::array<Vec3, 4> kuhn{Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{1, 1, 0}, Vec3{1, 1, 1}};
-  EXPECT_NEAR(tet_quality(kuhn, kAngles), 45.0, 1e-9);
-  EXPECT_NEAR(tet_quality(kuhn, kDefault), 45.0, 1e-9);
+  EXPECT_NEAR(tet_quality(kuhn, kAngles), 45.0, kAcos);
+  EXPECT_NEAR(tet_quality(kuhn, kDefault), 45.0, kAcos);
   const double rr = 3.0 * (0.5 / (1.0 + std::sqrt(2.0))) / (std::sqrt(3.0) / 2.0);
   EXPECT_NEAR(tet_quality(kuhn, {0.0, 50.0}), 50.0 * rr, 1e-9);
 }
@@ -70,7 +71,7 @@ TEST(TetQuality, AgreesWithTheWritersAngles) {
     const TetQuality m = tetpress::tet_quality(p[0], p[1], p[2], p[3]);
     if (m.zero_volume) continue;
     const double expected = std::min({m.min_dihedral_deg, 0.5 * (180.0 - m.max_dihedral_deg), 250.0 * m.radius_ratio});
-    EXPECT_NEAR(tet_quality(p, kDefault), expected, 1e-6);
+    EXPECT_NEAR(tet_quality(p, kDefault), expected, kAcos);
     ++checked;
   }
   EXPECT_GT(checked, 1900);
