@@ -21,8 +21,8 @@ printf '%-16s %3s %9s %7s %6s %6s %6s %6s %6s %6s %6s %13s %13s %6s %7s %8s\n' m
 for entry in "${cases[@]}"; do
   model="${entry%%:*}"
   levels="${entry##*:}"
-  name="$(basename "$(dirname "$model")")/$(basename "$model")"
-  [ "$(basename "$model" .json)" = multi ] || name="$(basename "$model")"
+  name="$(basename "$model")"
+  case "$name" in multi.json | *.msh) name="$(basename "$(dirname "$model")")" ;; esac
   for level in ${levels//,/ }; do
     /usr/bin/time -f '%e %M' -o "$work/time" "$tetpress" "$model" -o "$work/mesh.msh" -l "$level" --report "$work/report.json" -q
     read -r wall rss_kb < "$work/time"

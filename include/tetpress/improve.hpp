@@ -35,9 +35,9 @@
 // or after max_rounds.
 //
 // Fidelity: a surface vertex stays on its surface (every accepted position is a projection),
-// and only where every incident surface edge keeps its midpoint within
-// max(its previous distance, feature_tolerance * edge length) of the surface (this guards sharp
-// features); a pending vertex never moves farther from its target.
+// and a smoothing call moves it only where every incident surface edge keeps its midpoint within
+// max(its distance when the call began, feature_tolerance * edge length) of the surface (this
+// guards sharp features); a pending vertex never moves farther from its target.
 
 #include <array>
 #include <cstdint>
@@ -128,6 +128,7 @@ struct ImproveStats {
   std::array<int64_t, 16> hull_edge_removals{};  // the same for hull edges (by tets around them)
   int64_t flips_23 = 0;
   std::array<int64_t, 2> edge_splits{};  // vertices inserted on interior / surface edges
+  int64_t relabelled = 0;  // tets on junction curves given a neighbour's label to be flipped
   int64_t flip_attempts = 0;        // worklist tets tried
   int64_t smoothing_moves = 0;      // accepted ascent steps and centroid moves
   int64_t vertices_smoothed = 0;    // smoothing calls that moved their vertex

@@ -194,13 +194,65 @@ int64_t Schedule::smooth_worklist() {
   return changes;
 }
 
+FlipPlan Schedule::best_flip(int32_t t, EdgeRemovalScratch& scratch) {
+  FlipPlan plan, best;
+  auto consider = [&](const FlipPlan& p) {
+    if (p.quality_after <= p.quality_before + params_.min_improvement_deg) return;
+    if (best.kind == FlipKind::none || p.quality_after > best.quality_after) best = p;
+  };
+  const Tet tet = topology_.tet(t);
+  for (const auto& e : kEdgeWings)
+    if (plan_edge_removal(topology_, positions_, tet[at(e[0])], tet[at(e[1])], t, params_.max_ring,
+                          params_.boundary_flatness, weights_, scratch, plan))
+      consider(plan);
+  for (int corner = 0; corner < 4; ++corner)
+    if (plan_face_flip(topology_, positions_, t, corner, weights_, plan)) consider(plan);
+  return best;
+}
+
+void Schedule::apply(const FlipPlan& plan) {
+  const std::vector<int32_t> added = apply_flip(topology_, plan);
+  ++clock_;
+  for (const int32_t n : added) {
+    refresh(n);
+    touched_.push_back(n);
+    tet_tried_[at(n)] = 0;
+    for (const int32_t v : topology_.tet(n)) vertex_changed_[at(v)] = clock_;
+  }
+  if (plan.kind == FlipKind::edge_removal)
+    ++(plan.on_hull ? stats_.hull_edge_removals : stats_.edge_removals)[static_cast<std::size_t>(std::min(plan.ring_size, 15))];
+  else
+    ++stats_.flips_23;
+}
+
+bool Schedule::try_relabel_flip(int32_t t, EdgeRemovalScratch& scratch) {
+  const Tet tet = topology_.tet(t);
+  for (const int32_t v : tet)
+    if (roles_[at(v)] != VertexRole::curve && roles_[at(v)] != VertexRole::fixed) return false;
+  const int32_t own = topology_.label(t);
+  std::vector<int32_t> labels;
+  for (int i = 0; i < 4; ++i)
+    if (const int32_t n = topology_.neighbour(t, i); n != kNoTet && topology_.label(n) != own) labels.push_back(topology_.label(n));
+  sort_unique(labels);
+  for (const int32_t label : labels) {
+    topology_.set_label(t, label);
+    const FlipPlan plan = best_flip(t, scratch);
+    if (plan.kind != FlipKind::none) {
+      apply(plan);
+      ++stats_.relabelled;
+      return true;
+    }
+    topology_.set_label(t, own);
+  }
+  return false;
+}
+
 int64_t Schedule::flip_worklist() {
   std::vector<std::pair<double, int32_t>> ranked;
   for (const int32_t t : worklist_)
     if (topology_.alive(t) && quality_[at(t)] < params_.target_quality_deg) ranked.emplace_back(quality_[at(t)], t);
   std::sort(ranked.begin(), ranked.end());
   EdgeRemovalScratch scratch;
-  FlipPlan plan, best;
   int64_t flips = 0;
   if (tet_tried_.size() < topology_.slot_count()) tet_tried_.resize(topology_.slot_count(), 0);
   for (const auto& [q0, t] : ranked) {
@@ -210,34 +262,17 @@ int64_t Schedule::flip_worklist() {
     if (changed <= tet_tried_[at(t)]) continue;  // nothing around it changed since its last try
     tet_tried_[at(t)] = clock_;
     ++stats_.flip_attempts;
-    best = FlipPlan{};
-    auto consider = [&](const FlipPlan& p) {
-      if (p.quality_after <= p.quality_before + params_.min_improvement_deg) return;
-      if (best.kind == FlipKind::none || p.quality_after > best.quality_after) best = p;
-    };
-    const Tet tet = topology_.tet(t);
-    for (const auto& e : kEdgeWings)
-      if (plan_edge_removal(topology_, positions_, tet[at(e[0])], tet[at(e[1])], t, params_.max_ring,
-                            params_.boundary_flatness, weights_, scratch, plan))
-        consider(plan);
-    for (int corner = 0; corner < 4; ++corner)
-      if (plan_face_flip(topology_, positions_, t, corner, weights_, plan)) consider(plan);
-    if (best.kind == FlipKind::none) {
-      if (params_.insertion && q0 < params_.insertion_below_deg && try_insertion(t)) ++flips;
+    const FlipPlan best = best_flip(t, scratch);
+    if (best.kind != FlipKind::none) {
+      apply(best);
+      ++flips;
       continue;
     }
-    const std::vector<int32_t> added = apply_flip(topology_, best);
-    ++clock_;
-    for (const int32_t n : added) {
-      refresh(n);
-      touched_.push_back(n);
-      tet_tried_[at(n)] = 0;
-      for (const int32_t v : topology_.tet(n)) vertex_changed_[at(v)] = clock_;
+    if (q0 < params_.insertion_below_deg && try_relabel_flip(t, scratch)) {
+      ++flips;
+      continue;
     }
-    if (best.kind == FlipKind::edge_removal)
-      ++(best.on_hull ? stats_.hull_edge_removals : stats_.edge_removals)[static_cast<std::size_t>(std::min(best.ring_size, 15))];
-    else ++stats_.flips_23;
-    ++flips;
+    if (params_.insertion && q0 < params_.insertion_below_deg && try_insertion(t)) ++flips;
   }
   ++clock_;
   return flips;

@@ -36,6 +36,13 @@ class Schedule {
   // Splits an edge of t where that, with the new vertex and its neighbours smoothed, raises the
   // worst quality around it; undone otherwise. Returns whether it kept one.
   bool try_insertion(int32_t t);
+  // A tet whose four vertices all lie on junction curves or points sits where three or more
+  // regions meet: it may take the label of a face neighbour when that lets a flip improve it
+  // (its faces keep their vertices on the curves). Returns whether it did.
+  bool try_relabel_flip(int32_t t, EdgeRemovalScratch& scratch);
+  // The best improving flip of t's edges and faces, or kind none.
+  FlipPlan best_flip(int32_t t, EdgeRemovalScratch& scratch);
+  void apply(const FlipPlan& plan);
   int32_t origin(int32_t v) const {  // the vertex whose target v follows
     return static_cast<std::size_t>(v) < input_vertices_ ? v : parent_[static_cast<std::size_t>(v) - input_vertices_];
   }

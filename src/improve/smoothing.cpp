@@ -144,13 +144,11 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
     if (sv.role == VertexRole::surface) return true;
     return r == VertexRole::curve || r == VertexRole::fixed;  // curve: its own edges
   };
-  auto update_gaps = [&](const Vec3& at_x) {
-    s.edge_gap.assign(s.neighbours.size(), 0.0);
-    if (!on_target) return;
-    for (std::size_t i = 0; i < s.neighbours.size(); ++i)
-      if (guarded(s.neighbours[i])) s.edge_gap[i] = gap_at(0.5 * (at_x + w.positions[at(s.neighbours[i])]));
-  };
-  update_gaps(x);
+  // Surface-edge midpoint gaps at the vertex's place when the call began, computed when first
+  // needed (-1: not yet): a move may not take a midpoint farther from the surface than
+  // max(that gap, feature_tolerance * the edge's length).
+  const Vec3 start = x;
+  s.edge_gap.assign(s.neighbours.size(), -1.0);
   double pending_gap = sv.pending ? gap_at(x) : 0.0;
 
   // A candidate: where it lands (projected when on a target) and its star quality, or
@@ -163,12 +161,13 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
     if (q <= bound) return kInvalidQuality;
     if (sv.pending && gap_at(y) > pending_gap) return kInvalidQuality;
     if (on_target) {
-      const double half_step = 0.5 * norm(y - x);
+      const double half_step = 0.5 * norm(y - start);
       for (std::size_t i = 0; i < s.neighbours.size(); ++i) {
         if (!guarded(s.neighbours[i])) continue;
         const Vec3& p = w.positions[at(s.neighbours[i])];
+        if (s.edge_gap[i] < 0.0) s.edge_gap[i] = gap_at(0.5 * (start + p));
         const double allowed = std::max(s.edge_gap[i], params.feature_tolerance * norm(y - p));
-        // The gap is 1-Lipschitz and the midpoint moves by half the step: often no query is needed.
+        // The gap is 1-Lipschitz and the midpoint moved by half the step: often no query is needed.
         if (s.edge_gap[i] + half_step <= allowed) continue;
         if (gap_at(0.5 * (y + p)) > allowed) return kInvalidQuality;
       }
@@ -181,7 +180,6 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
     w.positions[at(v)] = y;
     ++outcome.moves;
     if (sv.pending) pending_gap = gap_at(x);
-    update_gaps(x);
   };
 
   Vec3 y;

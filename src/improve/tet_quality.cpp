@@ -23,18 +23,41 @@ double fast_acos(double x) {
   return x < 0.0 ? std::numbers::pi - r : r;
 }
 
-// Outward (unnormalised) normals of the faces opposite each corner of a positive tet; their
-// lengths are twice the face areas.
-std::array<Vec3, 4> face_normals(const std::array<Vec3, 4>& p) {
-  return {cross(p[2] - p[1], p[3] - p[1]), cross(p[3] - p[0], p[2] - p[0]), cross(p[1] - p[0], p[3] - p[0]),
-          cross(p[2] - p[0], p[1] - p[0])};
-}
+// Outward (unnormalised) normals of the faces opposite each corner of a positive tet (lengths:
+// twice the face areas), from the edges b, c, d out of corner 0: N1 = d x c, N2 = b x d,
+// N3 = c x b, and N0 = -(N1 + N2 + N3) (the area vectors of a closed surface add up to 0).
+struct Shape {
+  std::array<Vec3, 4> normal;
+  std::array<double, 4> inverse_length{};  // 1 / |N_m|
+  double volume6 = 0.0;
+  double rr = 0.0;  // radius ratio (when asked for)
+};
 
-bool valid_volume(const std::array<Vec3, 4>& p) {
-  double longest2 = 0.0;
-  for (const auto& e : kEdgeWings) longest2 = std::max(longest2, squared_norm(p[e[1]] - p[e[0]]));
+// Fills `shape` and returns true when 6V > 1e-12 * longest edge^3.
+bool analyse(const std::array<Vec3, 4>& p, bool with_radius_ratio, Shape& shape) {
+  const Vec3 b = p[1] - p[0], c = p[2] - p[0], d = p[3] - p[0];
+  const double bb = squared_norm(b), cc = squared_norm(c), dd = squared_norm(d);
+  const double longest2 = std::max({bb, cc, dd, squared_norm(p[2] - p[1]), squared_norm(p[3] - p[1]), squared_norm(p[3] - p[2])});
+  const Vec3 n1 = cross(d, c), n2 = cross(b, d), n3 = cross(c, b);
+  shape.volume6 = -dot(n3, d);  // det(b, c, d)
   const double longest = std::sqrt(longest2);
-  return signed_volume6(p[0], p[1], p[2], p[3]) > 1e-12 * longest * longest2;
+  if (!(shape.volume6 > 1e-12 * longest * longest2)) return false;
+  shape.normal = {-(n1 + n2 + n3), n1, n2, n3};
+  double area_sum = 0.0;
+  for (std::size_t m = 0; m < 4; ++m) {
+    const double length = norm(shape.normal[m]);
+    area_sum += length;
+    shape.inverse_length[m] = 1.0 / length;
+  }
+  if (with_radius_ratio) {
+    // r_in = 3V / (sum of areas) = 6V / sum |N_m|; the circumcentre lies at
+    // (|b|^2 c x d + |c|^2 d x b + |d|^2 b x c) / (2 6V) = -(|b|^2 N1 + |c|^2 N2 + |d|^2 N3) / (2 6V) from p0.
+    const Vec3 offset = bb * n1 + cc * n2 + dd * n3;
+    const double inradius = shape.volume6 / area_sum;
+    const double circumradius = norm(offset) / (2.0 * shape.volume6);
+    shape.rr = 3.0 * inradius / circumradius;
+  }
+  return true;
 }
 
 struct Extremes {
@@ -44,12 +67,13 @@ struct Extremes {
   double max_deg = 0.0;
 };
 
-Extremes extreme_angles(const std::array<Vec3, 4>& unit_normal) {
+Extremes extreme_angles(const Shape& shape) {
   Extremes x;
   double hi = -2.0, lo = 2.0;  // cosines: the smallest angle has the largest cosine
   for (int e = 0; e < 6; ++e) {
     const auto& w = kEdgeWings[static_cast<std::size_t>(e)];
-    const double cosine = -dot(unit_normal[static_cast<std::size_t>(w[2])], unit_normal[static_cast<std::size_t>(w[3])]);
+    const auto k = static_cast<std::size_t>(w[2]), l = static_cast<std::size_t>(w[3]);
+    const double cosine = -dot(shape.normal[k], shape.normal[l]) * shape.inverse_length[k] * shape.inverse_length[l];
     if (cosine > hi) {
       hi = cosine;
       x.min_edge = e;
@@ -84,35 +108,15 @@ Vec3 angle_gradient(const std::array<Vec3, 4>& p, const std::array<Vec3, 4>& nor
   return -sk * gk - sl * gl;  // corner == j
 }
 
-// 3 r_in / r_circ from the face normals (|N_m| = twice the face areas) and 6V > 0:
-// r_in = 3V / (sum of areas) = 6V / sum |N_m|; with b, c, d the edges from corner 0, the
-// circumcentre lies at (|b|^2 c x d + |c|^2 d x b + |d|^2 b x c) / (2 6V) from it.
-double radius_ratio(const std::array<Vec3, 4>& p, const std::array<double, 4>& normal_length, double volume6) {
-  const Vec3 b = p[1] - p[0], c = p[2] - p[0], d = p[3] - p[0];
-  const Vec3 offset = squared_norm(b) * cross(c, d) + squared_norm(c) * cross(d, b) + squared_norm(d) * cross(b, c);
-  const double inradius = volume6 / (normal_length[0] + normal_length[1] + normal_length[2] + normal_length[3]);
-  const double circumradius = norm(offset) / (2.0 * volume6);
-  return 3.0 * inradius / circumradius;
-}
-
 struct Terms {
   Extremes angles;
   double rr_term = std::numeric_limits<double>::infinity();  // rho * radius ratio
-  std::array<Vec3, 4> normal;
 };
 
-Terms terms_of(const std::array<Vec3, 4>& p, const QualityWeights& w) {
+Terms terms_of(const Shape& shape, const QualityWeights& w) {
   Terms t;
-  t.normal = face_normals(p);
-  std::array<Vec3, 4> unit;
-  std::array<double, 4> length{};
-  for (std::size_t m = 0; m < 4; ++m) {
-    length[m] = norm(t.normal[m]);
-    unit[m] = t.normal[m] / length[m];
-  }
-  t.angles = extreme_angles(unit);
-  if (w.radius_ratio > 0.0)
-    t.rr_term = w.radius_ratio * radius_ratio(p, length, signed_volume6(p[0], p[1], p[2], p[3]));
+  t.angles = extreme_angles(shape);
+  if (w.radius_ratio > 0.0) t.rr_term = w.radius_ratio * shape.rr;
   return t;
 }
 
@@ -126,14 +130,16 @@ double combine(const Terms& t, const QualityWeights& w) {
 
 double tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const QualityWeights& w) {
   const std::array<Vec3, 4> p{a, b, c, d};
-  if (!valid_volume(p)) return kInvalidQuality;
-  return combine(terms_of(p, w), w);
+  Shape shape;
+  if (!analyse(p, w.radius_ratio > 0.0, shape)) return kInvalidQuality;
+  return combine(terms_of(shape, w), w);
 }
 
 QualityGradient tet_quality_gradient(const std::array<Vec3, 4>& p, int corner, const QualityWeights& w) {
   QualityGradient out;
-  if (!valid_volume(p)) return out;
-  const Terms t = terms_of(p, w);
+  Shape shape;
+  if (!analyse(p, w.radius_ratio > 0.0, shape)) return out;
+  const Terms t = terms_of(shape, w);
   out.quality = combine(t, w);
   const double max_term = w.max_angle > 0.0 ? w.max_angle * (180.0 - t.angles.max_deg) : std::numeric_limits<double>::infinity();
   if (t.rr_term <= out.quality && t.rr_term < t.angles.min_deg && t.rr_term < max_term) {
@@ -141,18 +147,18 @@ QualityGradient tet_quality_gradient(const std::array<Vec3, 4>& p, int corner, c
     double longest2 = 0.0;
     for (const auto& e : kEdgeWings) longest2 = std::max(longest2, squared_norm(p[static_cast<std::size_t>(e[1])] - p[static_cast<std::size_t>(e[0])]));
     const double h = 1e-6 * std::sqrt(longest2);
-    QualityWeights rr_only{0.0, w.radius_ratio};
     for (int axis = 0; axis < 3; ++axis) {
       std::array<Vec3, 4> plus = p, minus = p;
       plus[static_cast<std::size_t>(corner)][axis] += h;
       minus[static_cast<std::size_t>(corner)][axis] -= h;
-      if (!valid_volume(plus) || !valid_volume(minus)) return out;
-      out.gradient[axis] = (terms_of(plus, rr_only).rr_term - terms_of(minus, rr_only).rr_term) / (2.0 * h);
+      Shape sp, sm;
+      if (!analyse(plus, true, sp) || !analyse(minus, true, sm)) return out;
+      out.gradient[axis] = w.radius_ratio * (sp.rr - sm.rr) / (2.0 * h);
     }
   } else if (max_term < t.angles.min_deg) {
-    out.gradient = (-w.max_angle * kDegrees) * angle_gradient(p, t.normal, t.angles.max_edge, corner);
+    out.gradient = (-w.max_angle * kDegrees) * angle_gradient(p, shape.normal, t.angles.max_edge, corner);
   } else {
-    out.gradient = kDegrees * angle_gradient(p, t.normal, t.angles.min_edge, corner);
+    out.gradient = kDegrees * angle_gradient(p, shape.normal, t.angles.min_edge, corner);
   }
   return out;
 }

@@ -71,6 +71,9 @@ class TetTopology {
   std::vector<int32_t> replace(std::span<const int32_t> removed, std::span<const Tet> added,
                                std::span<const int32_t> labels, std::span<const std::array<int32_t, 3>> new_hull);
 
+  // Gives tet t another label (the faces around it may become or stop being interfaces).
+  void set_label(int32_t t, int32_t label) { label_[static_cast<std::size_t>(t)] = label; }
+
   // A new vertex (no tet yet; give it tets with replace) and its index; the last one added
   // and no longer used may be taken back.
   int32_t add_vertex();
