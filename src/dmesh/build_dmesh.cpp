@@ -124,6 +124,21 @@ std::vector<int32_t> choose_enveloped(const WorkMesh& mesh, const Evaluation& ev
   return chosen;
 }
 
+// The inadequate edges (a) and (b) the first pass bisects: the diamond spines among them, whose
+// bisection keeps the BMT shapes. Bisecting any other edge would make thin tets; those edges are
+// left to the enveloping passes. Sorted.
+std::vector<uint64_t> first_pass_edges(const WorkMesh& mesh, const Evaluation& ev) {
+  std::vector<uint64_t> inadequate = ev.internal_marked_edges;
+  inadequate.insert(inadequate.end(), ev.nonmanifold_edges.begin(), ev.nonmanifold_edges.end());
+  std::sort(inadequate.begin(), inadequate.end());
+  const std::vector<uint8_t> spine = dmesh_detail::diamond_spines(mesh.positions, mesh.tets, inadequate);
+  std::vector<uint64_t> edges;
+  for (std::size_t k = 0; k < inadequate.size(); ++k) {
+    if (spine[k] != 0) edges.push_back(inadequate[k]);
+  }
+  return edges;
+}
+
 DMesh compact(const WorkMesh& mesh, const Evaluation& ev, const std::vector<std::string>& data_names) {
   const std::size_t nv = mesh.positions.size();
   const std::size_t nt = mesh.tets.size();
@@ -186,16 +201,14 @@ DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshP
                           std::to_string(ev.counts.nonmanifold_vertices) + " non-manifold vertices");
     }
     stats.passes = pass + 1;
-    if (pass == 0 && (!ev.internal_marked_edges.empty() || !ev.nonmanifold_edges.empty())) {
-      std::vector<uint64_t> edges = ev.internal_marked_edges;
-      edges.insert(edges.end(), ev.nonmanifold_edges.begin(), ev.nonmanifold_edges.end());
-      std::sort(edges.begin(), edges.end());
+    const std::vector<uint64_t> edges = pass == 0 ? first_pass_edges(mesh, ev) : std::vector<uint64_t>{};
+    if (!edges.empty()) {
       std::vector<uint8_t> force(edges.size(), 0);
       for (std::size_t k = 0; k < edges.size(); ++k) {
         force[k] = std::binary_search(ev.internal_marked_edges.begin(), ev.internal_marked_edges.end(), edges[k]) ? 1 : 0;
       }
       stats.edges_bisected = static_cast<int64_t>(edges.size());
-      stats.internal_edges_bisected = static_cast<int64_t>(ev.internal_marked_edges.size());
+      for (std::size_t k = 0; k < edges.size(); ++k) stats.internal_edges_bisected += force[k];
       dmesh_detail::bisect_edges(mesh, edges, force, phi);
       for (std::size_t k = 0; k < edges.size(); ++k) {
         if (!std::isfinite(mesh.phi[mesh.phi.size() - edges.size() + k])) {

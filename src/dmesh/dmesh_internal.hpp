@@ -1,5 +1,5 @@
-// Internals of the d-mesh stage: the working mesh the passes modify, one evaluation of E,
-// the d-mesh and its inadequacies, the bisection of edges, and a deterministic parallel collector.
+// Internals of the d-mesh stage: the working mesh the passes modify, one evaluation of E, the
+// d-mesh and its inadequacies, edge bisection, diamond spines, a deterministic parallel collector.
 #pragma once
 
 #include <tbb/enumerable_thread_specific.h>
@@ -95,5 +95,16 @@ std::vector<uint8_t> grid_boundary_vertices(const std::vector<Tet>& tets, std::s
 // when force[k], and gets phi from the callable.
 void bisect_edges(WorkMesh& mesh, const std::vector<uint64_t>& edges, const std::vector<uint8_t>& force,
                   const SignedDistanceFn& phi);
+
+// The index in kTetEdges of the strictly longest edge of `tet`, -1 on a tie. For a BMT tet it
+// is the refinement edge: in each of the three Maubach shapes the refinement edge is the unique
+// longest edge (its squared length is 3/2, 2 and 4/3 times the next one), so the rounding of
+// lattice positions cannot change it.
+int longest_edge(const std::vector<Vec3>& positions, const Tet& tet);
+
+// Per edge of `edges` (sorted, unique, edges of `tets`): 1 when it is the longest edge of every
+// tet around it, so that bisecting it splits a whole BMT diamond (children are BMT tets again).
+std::vector<uint8_t> diamond_spines(const std::vector<Vec3>& positions, const std::vector<Tet>& tets,
+                                    const std::vector<uint64_t>& edges);
 
 }  // namespace tetpress::dmesh_detail

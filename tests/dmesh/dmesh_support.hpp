@@ -216,6 +216,28 @@ inline double tet_volume(const TetMesh& m, const Tet& t) {
                         v[static_cast<std::size_t>(t[2])], v[static_cast<std::size_t>(t[3])]) / 6.0;
 }
 
+// The smallest and largest dihedral angle (degrees) over the tets of `m`.
+inline std::pair<double, double> dihedral_range(const TetMesh& m) {
+  double lo = 180.0, hi = 0.0;
+  constexpr std::array<std::array<int, 4>, 6> kPairs = {
+      {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}, {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}}};
+  for (const Tet& t : m.tets) {
+    for (const auto& p : kPairs) {
+      // Edge (i, j); the angle between the faces (i, j, k) and (i, j, l) along it.
+      const Vec3& a = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(p[0])])];
+      const Vec3& b = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(p[1])])];
+      const Vec3& c = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(p[2])])];
+      const Vec3& e = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(p[3])])];
+      const Vec3 axis = b - a;
+      const Vec3 u = cross(axis, c - a), w = cross(axis, e - a);
+      const double angle = std::atan2(norm(cross(u, w)), dot(u, w)) * 180.0 / std::numbers::pi;
+      lo = std::min(lo, angle);
+      hi = std::max(hi, angle);
+    }
+  }
+  return {lo, hi};
+}
+
 // The boundary faces of the output mesh, oriented outward (found independently of the stage).
 inline std::vector<std::array<int32_t, 3>> boundary_faces(const TetMesh& m) {
   std::map<std::array<int32_t, 3>, std::pair<int, std::array<int32_t, 3>>> faces;

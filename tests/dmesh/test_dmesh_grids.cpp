@@ -51,6 +51,14 @@ void expect_same(const DMesh& a, const DMesh& b) {
   EXPECT_EQ(a.stats.vertices_enveloped_later, b.stats.vertices_enveloped_later);
 }
 
+// Every tet is a BMT tet: the first pass bisects only diamond spines, so the d-mesh keeps the
+// grid's dihedral angles, all in [45, 120] degrees (a bisection across another edge goes below).
+void expect_bmt_shapes(const TetMesh& mesh) {
+  const auto [lo, hi] = dmesh_test::dihedral_range(mesh);
+  EXPECT_GT(lo, 45.0 - 1e-6);
+  EXPECT_LT(hi, 120.0 + 1e-6);
+}
+
 struct Timed {
   DMesh dmesh;
   double seconds = 0.0;
@@ -98,6 +106,7 @@ void check_model(const char* name, const TetMesh& grid, const SignedDistanceFn& 
     expect_same(r1.dmesh, r2.dmesh);
     report(name, grid, r2, rule_name);
     const auto fig = expect_valid_dmesh(r2.dmesh);
+    expect_bmt_shapes(r2.dmesh.mesh);
     const double h = shell_edge(r2.dmesh);
     EXPECT_GT(fig.volume, volume_at(-h));
     EXPECT_LT(fig.volume, volume_at(h));
@@ -219,6 +228,7 @@ TEST(DMeshGrid, SpotRegression) {
     const Timed r = run_dmesh(grid, phi, rule);
     report("spot", grid, r, rule_name);
     const auto fig = expect_valid_dmesh(r.dmesh);
+    expect_bmt_shapes(r.dmesh.mesh);
     EXPECT_LE(fig.max_marked_phi_over_edge, 1.0);
     const double h = shell_edge(r.dmesh);
     EXPECT_NEAR(fig.volume, spot.volume(), spot.area() * h);
