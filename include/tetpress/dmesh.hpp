@@ -6,26 +6,44 @@
 // ------------
 // Enveloped set E. A grid vertex i is enveloped when phi_i < 0 and every edge neighbour j has
 // phi_j <= -((1 - f) / f) * phi_i, f = envelope_fraction (f = 0.25: phi_j <= -3 phi_i, so with
-// linear interpolation every incident edge is at least 25% inside the model). Vertices forced
-// into E by the passes below stay in E.
+// linear interpolation every incident edge is at least 25% inside the model), and the settling
+// below has not barred it. Vertices forced into E by the passes stay in E (barred or not).
 //
 // d-mesh. Every tet with a vertex in E is kept; all other tets are discarded. A vertex of a
 // kept tet that is not in E is *marked* (it will be pushed onto the model's surface). So no
 // kept tet has four marked vertices.
 //
+// Landing points. Where the compression will put a marked vertex: its nearest surface point
+// x - phi(x) grad phi / |grad phi|, the gradient by central differences of phi itself (step
+// |phi| / 64), computed once for every vertex within a tet's longest edge of the surface.
+//
+// Settling (why: the 25% rule bounds the compression of edges, the compression halts a vertex
+// when a tet keeps less than 40% of a height; on spot at level 13, 93% of the halted vertices
+// were held by a tet with a single, shallow enveloped vertex). Before each
+// evaluation: a vertex e that is the only enveloped vertex of a kept tet whose heights, with
+// the tet's three marked vertices at their landing points, fall below flatten_limit times the
+// rest heights, is barred from E when it lies less than anchor_depth times the tet's longest
+// edge deep and has a deeper enveloped neighbour that is not barred in the same round (so the
+// deepest vertex of each part of E stays and no thin part loses its d-mesh). The tet is then
+// discarded or e itself marked; repeated until none is left (at most settle_rounds rounds).
+//
 // Inadequate. (a) an internal edge of the d-mesh (on no d-mesh boundary face, so its whole
 // star is kept) with both ends marked; (b) a d-mesh boundary edge with more than two d-mesh
 // boundary faces; (c) a d-mesh boundary vertex whose boundary faces form more than one
-// edge-connected fan. The d-mesh boundary includes faces of kept tets on the grid's own
-// boundary.
+// edge-connected fan; (d) a *collapsing* edge: both ends marked, one inside, their landing
+// points closer than collapse_ratio times its length (it stands across the surface; the
+// compression would crush it, and one end halts: measured, half of the ends of such edges
+// halted). The d-mesh boundary includes faces of kept tets on the grid's own boundary.
 //
-// Passes. The first pass bisects every edge of kind (a) and (b) at its midpoint in the whole
-// grid (each tet (a, b, c, d) around edge a-b becomes (m, b, c, d) and (a, m, c, d): positive
-// orientation and conformity are kept; a tet around several such edges is split by them in
-// increasing edge order, the same order on every side of a face); the midpoint of an edge of
-// kind (a) is forced into E. Each later pass forces one end of every remaining inadequate edge
-// into E (see EnvelopeRule) and every non-manifold vertex itself. After each pass E, the
-// d-mesh and the marks are recomputed; the loop ends when nothing is inadequate. Then the
+// Passes. The first pass bisects the edges of kind (a) and (b) that are diamond spines: the
+// longest edge of every tet around them, which for a BMT grid is their refinement edge, so the
+// split is a diamond split and the pieces are BMT tets (dihedral angles in [45, 120] degrees;
+// bisecting any other edge makes thin tets, down to 18 degrees, that freeze their neighbours).
+// Each tet (a, b, c, d) around edge a-b becomes (m, b, c, d) and (a, m, c, d) (positive and
+// conforming); the midpoint of an edge of kind (a) is forced into E. Each later pass forces one
+// end of every remaining edge of kind (a) and (b) into E (see EnvelopeRule), the deeper end of
+// every collapsing edge and every non-manifold vertex itself. After each pass the settling, E,
+// the d-mesh and the marks are recomputed; the loop ends when nothing is inadequate. Then the
 // d-mesh boundary is a closed 2-manifold surface.
 //
 // Everything is index based (no per-tet heap object) and runs on oneTBB; the result is the
@@ -58,6 +76,20 @@ struct DMeshParams {
                                   // an end with no discarded tet wins; ties: smaller phi
   };
   EnvelopeRule later_pass_rule = EnvelopeRule::smaller_distance;
+  // Inadequate (d): an edge of the d-mesh with both ends marked, one of them inside, whose two
+  // landing points (where the compression puts its ends) are closer than this fraction of its
+  // length: it crosses the surface steeply and would be crushed. Dimensionless; 0 turns the
+  // check off. Measured: 0.5 (see "How it works").
+  double collapse_ratio = 0.5;
+  // Settling: an enveloped vertex that is the only enveloped vertex of a kept tet whose heights,
+  // with its marked vertices at their landing points, would fall below flatten_limit times their
+  // rest heights leaves E, when it lies less than anchor_depth times the tet's longest edge
+  // deep; repeated up to settle_rounds times per pass. Defaults: the compression's height floor
+  // (CompressParams::min_height_fraction), 0.8 and 8, measured (see "How it works");
+  // flatten_limit = 0 turns it off.
+  double flatten_limit = 0.4;
+  double anchor_depth = 0.8;
+  int settle_rounds = 8;
 };
 
 // What one evaluation of the d-mesh found (evaluation 0 is on the input grid; each pass is
@@ -70,13 +102,15 @@ struct DMeshPassCounts {
   int64_t internal_marked_edges = 0;  // inadequate (a)
   int64_t nonmanifold_edges = 0;      // inadequate (b)
   int64_t nonmanifold_vertices = 0;   // inadequate (c)
+  int64_t collapsing_edges = 0;       // inadequate (d)
 };
 
 struct DMeshStats {
   int passes = 0;                       // passes run (0 when the input was adequate)
-  int64_t edges_bisected = 0;           // in the first pass, (a) and (b) together
+  int64_t edges_bisected = 0;           // in the first pass: diamond spines of kind (a) or (b)
   int64_t internal_edges_bisected = 0;  // of which (a): their midpoints were forced into E
   int64_t vertices_enveloped_later = 0; // vertices forced into E by the later passes
+  int64_t vertices_settled_out = 0;     // vertices kept out of E by the settling
   std::vector<DMeshPassCounts> evaluations;  // passes + 1 entries
   // The final d-mesh (= evaluations.back() without the zero inadequacy counts).
   int64_t tets = 0;

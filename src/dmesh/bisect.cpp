@@ -80,6 +80,8 @@ void bisect_edges(WorkMesh& mesh, const std::vector<uint64_t>& edges, const std:
   mesh.phi.resize(nv + ne);
   mesh.forced.resize(nv + ne);
   mesh.grid_boundary.resize(nv + ne);
+  if (!mesh.barred.empty()) mesh.barred.resize(nv + ne, 0);
+  if (!mesh.landing.empty()) mesh.landing.resize(nv + ne);  // set by add_landing_points
   std::vector<uint8_t> touched(nv, 0);
   for (const uint64_t key : edges) {
     touched[static_cast<std::size_t>(edge_lo(key))] = 1;

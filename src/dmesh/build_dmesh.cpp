@@ -67,7 +67,9 @@ WorkMesh make_work_mesh(const TetMesh& grid, const SignedDistanceFn& phi) {
     }
   }
   m.forced.assign(nv, 0);
+  m.barred.assign(nv, 0);
   m.grid_boundary = dmesh_detail::grid_boundary_vertices(m.tets, nv);
+  dmesh_detail::add_landing_points(m, 0, phi);
   return m;
 }
 
@@ -118,6 +120,11 @@ std::vector<int32_t> choose_enveloped(const WorkMesh& mesh, const Evaluation& ev
     if (ev.marked[static_cast<std::size_t>(a)] == 0) take_a = false;
     if (ev.marked[static_cast<std::size_t>(b)] == 0) take_a = true;
     chosen.push_back(take_a ? a : b);
+  }
+  // A collapsing edge: its deeper end (inside by construction), whatever the rule.
+  for (const uint64_t e : ev.collapsing_edges) {
+    const int32_t a = edge_lo(e), b = edge_hi(e);
+    chosen.push_back(mesh.phi[static_cast<std::size_t>(a)] <= mesh.phi[static_cast<std::size_t>(b)] ? a : b);
   }
   std::sort(chosen.begin(), chosen.end());
   chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
@@ -177,6 +184,13 @@ DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshP
   if (!(f > 0.0 && f < 1.0)) {
     throw InvalidInput("dmesh: envelope_fraction must lie in (0, 1), got " + std::to_string(f));
   }
+  if (!(params.flatten_limit >= 0.0 && params.flatten_limit < 1.0) || !(params.anchor_depth >= 0.0) ||
+      params.settle_rounds < 0) {
+    throw InvalidInput("dmesh: flatten_limit must lie in [0, 1), anchor_depth be >= 0 and settle_rounds >= 0");
+  }
+  if (!(params.collapse_ratio >= 0.0 && params.collapse_ratio < 1.0)) {
+    throw InvalidInput("dmesh: collapse_ratio must lie in [0, 1), got " + std::to_string(params.collapse_ratio));
+  }
   if (params.max_passes < 0) {
     throw InvalidInput("dmesh: max_passes must be >= 0, got " + std::to_string(params.max_passes));
   }
@@ -191,14 +205,16 @@ DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshP
   DMeshStats stats;
   Evaluation ev;
   for (int pass = 0;; ++pass) {
-    ev = dmesh_detail::evaluate(mesh, ratio);
+    stats.vertices_settled_out += dmesh_detail::settle(mesh, ratio, params);
+    ev = dmesh_detail::evaluate(mesh, ratio, params.collapse_ratio);
     stats.evaluations.push_back(ev.counts);
     if (ev.adequate()) break;
     if (pass == params.max_passes) {
       throw MeshingFailed("dmesh: still inadequate after " + std::to_string(pass) + " passes: " +
                           std::to_string(ev.counts.internal_marked_edges) + " internal edges with both ends marked, " +
                           std::to_string(ev.counts.nonmanifold_edges) + " non-manifold edges, " +
-                          std::to_string(ev.counts.nonmanifold_vertices) + " non-manifold vertices");
+                          std::to_string(ev.counts.nonmanifold_vertices) + " non-manifold vertices, " +
+                          std::to_string(ev.counts.collapsing_edges) + " collapsing edges");
     }
     stats.passes = pass + 1;
     const std::vector<uint64_t> edges = pass == 0 ? first_pass_edges(mesh, ev) : std::vector<uint64_t>{};
@@ -209,12 +225,14 @@ DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshP
       }
       stats.edges_bisected = static_cast<int64_t>(edges.size());
       for (std::size_t k = 0; k < edges.size(); ++k) stats.internal_edges_bisected += force[k];
+      const std::size_t first_midpoint = mesh.positions.size();
       dmesh_detail::bisect_edges(mesh, edges, force, phi);
       for (std::size_t k = 0; k < edges.size(); ++k) {
-        if (!std::isfinite(mesh.phi[mesh.phi.size() - edges.size() + k])) {
+        if (!std::isfinite(mesh.phi[first_midpoint + k])) {
           throw InvalidInput("dmesh: signed distance is not finite at a bisection midpoint");
         }
       }
+      dmesh_detail::add_landing_points(mesh, first_midpoint, phi);
     } else {
       const std::vector<int32_t> chosen = choose_enveloped(mesh, ev, phi, params.later_pass_rule);
       for (const int32_t v : chosen) mesh.forced[static_cast<std::size_t>(v)] = 1;

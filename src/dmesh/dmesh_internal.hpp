@@ -22,6 +22,8 @@ struct WorkMesh {
   std::vector<Vec3> positions;
   std::vector<double> phi;             // per vertex
   std::vector<uint8_t> forced;         // per vertex: forced into E by a pass
+  std::vector<uint8_t> barred;         // per vertex: kept out of E by the settling (unless forced)
+  std::vector<Vec3> landing;           // per vertex: where the compression would put it if marked
   std::vector<uint8_t> grid_boundary;  // per vertex: may lie on the grid's boundary (superset)
   std::vector<Tet> tets;
   std::vector<int32_t> region;                   // per tet
@@ -77,14 +79,18 @@ struct Evaluation {
   std::vector<uint64_t> internal_marked_edges;     // (a), sorted
   std::vector<uint64_t> nonmanifold_edges;         // (b), sorted
   std::vector<int32_t> nonmanifold_vertices;       // (c), sorted
+  std::vector<uint64_t> collapsing_edges;          // (d), sorted
   DMeshPassCounts counts;
   bool adequate() const {
-    return internal_marked_edges.empty() && nonmanifold_edges.empty() && nonmanifold_vertices.empty();
+    return internal_marked_edges.empty() && nonmanifold_edges.empty() && nonmanifold_vertices.empty() &&
+           collapsing_edges.empty();
   }
 };
 
-// ratio = (1 - f) / f of the 25% rule.
-Evaluation evaluate(const WorkMesh& mesh, double ratio);
+// ratio = (1 - f) / f of the 25% rule; collapse_ratio of DMeshParams (0: no (d) check).
+// envelope() fills only enveloped, kept and marked (and the tets and enveloped counts).
+Evaluation envelope(const WorkMesh& mesh, double ratio);
+Evaluation evaluate(const WorkMesh& mesh, double ratio, double collapse_ratio);
 
 // The grid_boundary flags of the input grid: 1 on every vertex of a face owned by one tet.
 // Throws InvalidInput when a face is shared by more than two tets.
@@ -95,6 +101,25 @@ std::vector<uint8_t> grid_boundary_vertices(const std::vector<Tet>& tets, std::s
 // when force[k], and gets phi from the callable.
 void bisect_edges(WorkMesh& mesh, const std::vector<uint64_t>& edges, const std::vector<uint8_t>& force,
                   const SignedDistanceFn& phi);
+
+// Where the compression would put vertex x: x - phi(x) * grad phi / |grad phi|, the gradient by
+// central differences of step |phi(x)| / 64 (x itself where phi or the gradient vanishes).
+Vec3 landing_point(const Vec3& x, double phi_x, const SignedDistanceFn& phi);
+// Sets mesh.landing for the vertices from index `from` on (those too far from the surface to
+// be marked keep their position).
+void add_landing_points(WorkMesh& mesh, std::size_t from, const SignedDistanceFn& phi);
+
+// The smallest ratio, over the four heights of `tet`, of the height with its marked vertices at
+// their landing points to the height at rest (<= 0: the landed tet is flat or inverted).
+double landed_height_ratio(const WorkMesh& mesh, const Tet& tet, const std::vector<uint8_t>& marked);
+// The enveloped vertices that alone anchor a kept tet whose landed height ratio is below
+// flatten_limit, lie less than anchor_depth times the tet's longest edge deep (not forced) and
+// have a deeper enveloped neighbour that is no such anchor. Sorted, unique.
+std::vector<int32_t> flattening_anchors(const WorkMesh& mesh, const Evaluation& ev, double flatten_limit,
+                                        double anchor_depth);
+// Bars flattening anchors from E (mesh.barred) and re-envelopes, up to params.settle_rounds
+// times or until none is left; returns how many vertices it barred.
+int64_t settle(WorkMesh& mesh, double ratio, const DMeshParams& params);
 
 // The index in kTetEdges of the strictly longest edge of `tet`, -1 on a tie. For a BMT tet it
 // is the refinement edge: in each of the three Maubach shapes the refinement edge is the unique

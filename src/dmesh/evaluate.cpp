@@ -1,5 +1,5 @@
-// One evaluation of the d-mesh: the enveloped set (25% rule plus forced vertices), kept tets,
-// marks, boundary faces, and the inadequate edges and vertices; all in parallel, deterministic.
+// One evaluation of the d-mesh: the enveloped set (25% rule, forced and barred vertices), kept
+// tets, marks, boundary faces, the inadequate edges and vertices; in parallel, deterministic.
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -109,7 +109,7 @@ std::vector<uint8_t> grid_boundary_vertices(const std::vector<Tet>& tets, std::s
   return flags;
 }
 
-Evaluation evaluate(const WorkMesh& mesh, double ratio) {
+Evaluation envelope(const WorkMesh& mesh, double ratio) {
   const std::size_t nv = mesh.positions.size();
   const std::size_t nt = mesh.tets.size();
   const auto& tets = mesh.tets;
@@ -135,8 +135,10 @@ Evaluation evaluate(const WorkMesh& mesh, double ratio) {
     }
   });
   ev.enveloped.assign(nv, 0);
+  const bool any_barred = !mesh.barred.empty();
   tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) {
-    ev.enveloped[v] = (mesh.forced[v] != 0 || (phi[v] < 0.0 && fails[v] == 0)) ? 1 : 0;
+    const bool barred = any_barred && mesh.barred[v] != 0;
+    ev.enveloped[v] = (mesh.forced[v] != 0 || (phi[v] < 0.0 && fails[v] == 0 && !barred)) ? 1 : 0;
   });
 
   // Kept tets and their vertices.
@@ -156,6 +158,38 @@ Evaluation evaluate(const WorkMesh& mesh, double ratio) {
   tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) {
     ev.marked[v] = (in_dmesh[v] != 0 && ev.enveloped[v] == 0) ? 1 : 0;
   });
+  DMeshPassCounts& c = ev.counts;
+  for (std::size_t t = 0; t < nt; ++t) c.tets += ev.kept[t];
+  for (std::size_t v = 0; v < nv; ++v) {
+    c.enveloped += ev.enveloped[v] & in_dmesh[v];
+    c.marked += ev.marked[v];
+  }
+  return ev;
+}
+
+std::vector<uint64_t> collapsing_edges(const WorkMesh& mesh, const Evaluation& ev, double collapse_ratio) {
+  if (!(collapse_ratio > 0.0)) return {};
+  const auto& phi = mesh.phi;
+  const double ratio2 = collapse_ratio * collapse_ratio;
+  std::vector<uint64_t> edges = collect_sorted<uint64_t>(mesh.tets.size(), [&](std::size_t t, std::vector<uint64_t>& out) {
+    if (ev.kept[t] == 0) return;
+    const Tet& tet = mesh.tets[t];
+    for (const auto& e : kTetEdges) {
+      const auto a = static_cast<std::size_t>(tet[e[0]]), b = static_cast<std::size_t>(tet[e[1]]);
+      if (ev.marked[a] == 0 || ev.marked[b] == 0 || !(std::min(phi[a], phi[b]) < 0.0)) continue;
+      const double length2 = squared_norm(mesh.positions[a] - mesh.positions[b]);
+      if (squared_norm(mesh.landing[a] - mesh.landing[b]) < ratio2 * length2) out.push_back(edge_key(tet[e[0]], tet[e[1]]));
+    }
+  });
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+Evaluation evaluate(const WorkMesh& mesh, double ratio, double collapse_ratio) {
+  const std::size_t nv = mesh.positions.size();
+  const std::size_t nt = mesh.tets.size();
+  const auto& tets = mesh.tets;
+  Evaluation ev = envelope(mesh, ratio);
 
   // Boundary faces. A face with an enveloped vertex has a kept tet on both sides unless it
   // lies on the grid's boundary, so only faces whose vertices are all marked or (enveloped and
@@ -250,16 +284,15 @@ Evaluation evaluate(const WorkMesh& mesh, double ratio) {
     }
   }
 
+  // Edges that the compression would crush: (d).
+  ev.collapsing_edges = collapsing_edges(mesh, ev, collapse_ratio);
+
   DMeshPassCounts& c = ev.counts;
-  for (std::size_t t = 0; t < nt; ++t) c.tets += ev.kept[t];
-  for (std::size_t v = 0; v < nv; ++v) {
-    c.enveloped += ev.enveloped[v] & in_dmesh[v];
-    c.marked += ev.marked[v];
-  }
   c.boundary_faces = static_cast<int64_t>(ev.boundary_faces.size());
   c.internal_marked_edges = static_cast<int64_t>(ev.internal_marked_edges.size());
   c.nonmanifold_edges = static_cast<int64_t>(ev.nonmanifold_edges.size());
   c.nonmanifold_vertices = static_cast<int64_t>(ev.nonmanifold_vertices.size());
+  c.collapsing_edges = static_cast<int64_t>(ev.collapsing_edges.size());
   return ev;
 }
 

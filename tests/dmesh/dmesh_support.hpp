@@ -264,7 +264,7 @@ inline std::vector<std::array<int32_t, 3>> boundary_faces(const TetMesh& m) {
 struct CheckFigures {
   double volume = 0.0;
   std::size_t boundary_faces = 0;
-  double max_marked_phi_over_edge = 0.0;  // max |phi| / longest incident edge over marked vertices
+  double max_marked_phi_over_edge = 0.0;  // max |phi| / longest edge of a tet around, over marked vertices
 };
 
 // The invariants of a d-mesh: array sizes, positive tets, an enveloped vertex in every tet
@@ -299,10 +299,12 @@ inline CheckFigures expect_valid_dmesh(const DMesh& d, bool boundary_all_marked 
       ++used[v];
       env += d.enveloped[v];
       marked += d.marked[v];
-      for (int j = 0; j < 4; ++j) {
-        const auto w = static_cast<std::size_t>(t[static_cast<std::size_t>(j)]);
-        longest[v] = std::max(longest[v], norm(m.vertices[v] - m.vertices[w]));
-      }
+      for (int j = 0; j < 4; ++j)
+        for (int k = j + 1; k < 4; ++k) {
+          const auto a = static_cast<std::size_t>(t[static_cast<std::size_t>(j)]);
+          const auto b = static_cast<std::size_t>(t[static_cast<std::size_t>(k)]);
+          longest[v] = std::max(longest[v], norm(m.vertices[a] - m.vertices[b]));
+        }
     }
     if (env == 0) ++bad_tets;
     if (marked == 4) ++all_marked;

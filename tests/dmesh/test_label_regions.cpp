@@ -105,10 +105,11 @@ TEST(LabelRegions, TwoCubesAreLabelledAndTheirInterfaceMarked) {
     volume[static_cast<std::size_t>(label)] += dmesh_test::tet_volume(mesh, mesh.tets[t]);
   }
   EXPECT_EQ(four_marked, 0);
-  // Each region has its cube and the half of the d-mesh's outer shell (up to one edge beyond
-  // the union) on its side: the two are alike (the smaller id only wins tets at the interface).
+  // Each region has its cube give or take the half of the d-mesh's shell on its side (the
+  // shell lies within an edge (< 0.1) of the union's faces, inside where the settling kept
+  // shallow vertices out of E): the two are alike (the smaller id only wins tets at the interface).
   for (const int r : {1, 2}) {
-    EXPECT_GT(volume[static_cast<std::size_t>(r)], 1.0) << r;
+    EXPECT_GT(volume[static_cast<std::size_t>(r)], 0.9) << r;
     EXPECT_LT(volume[static_cast<std::size_t>(r)], 1.25) << r;
   }
   EXPECT_NEAR(volume[1], volume[2], 0.03);
