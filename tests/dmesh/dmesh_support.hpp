@@ -216,6 +216,28 @@ inline double tet_volume(const TetMesh& m, const Tet& t) {
                         v[static_cast<std::size_t>(t[2])], v[static_cast<std::size_t>(t[3])]) / 6.0;
 }
 
+// The smallest and largest dihedral angle (degrees) over the tets of `m`.
+inline std::pair<double, double> dihedral_range(const TetMesh& m) {
+  double lo = 180.0, hi = 0.0;
+  constexpr std::array<std::array<int, 4>, 6> kPairs = {
+      {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}, {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}}};
+  for (const Tet& t : m.tets) {
+    for (const auto& p : kPairs) {
+      // Edge (i, j); the angle between the faces (i, j, k) and (i, j, l) along it.
+      const Vec3& a = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(p[0])])];
+      const Vec3& b = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(p[1])])];
+      const Vec3& c = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(p[2])])];
+      const Vec3& e = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(p[3])])];
+      const Vec3 axis = b - a;
+      const Vec3 u = cross(axis, c - a), w = cross(axis, e - a);
+      const double angle = std::atan2(norm(cross(u, w)), dot(u, w)) * 180.0 / std::numbers::pi;
+      lo = std::min(lo, angle);
+      hi = std::max(hi, angle);
+    }
+  }
+  return {lo, hi};
+}
+
 // The boundary faces of the output mesh, oriented outward (found independently of the stage).
 inline std::vector<std::array<int32_t, 3>> boundary_faces(const TetMesh& m) {
   std::map<std::array<int32_t, 3>, std::pair<int, std::array<int32_t, 3>>> faces;
@@ -242,7 +264,7 @@ inline std::vector<std::array<int32_t, 3>> boundary_faces(const TetMesh& m) {
 struct CheckFigures {
   double volume = 0.0;
   std::size_t boundary_faces = 0;
-  double max_marked_phi_over_edge = 0.0;  // max |phi| / longest incident edge over marked vertices
+  double max_marked_phi_over_edge = 0.0;  // max |phi| / longest edge of a tet around, over marked vertices
 };
 
 // The invariants of a d-mesh: array sizes, positive tets, an enveloped vertex in every tet
@@ -277,10 +299,12 @@ inline CheckFigures expect_valid_dmesh(const DMesh& d, bool boundary_all_marked 
       ++used[v];
       env += d.enveloped[v];
       marked += d.marked[v];
-      for (int j = 0; j < 4; ++j) {
-        const auto w = static_cast<std::size_t>(t[static_cast<std::size_t>(j)]);
-        longest[v] = std::max(longest[v], norm(m.vertices[v] - m.vertices[w]));
-      }
+      for (int j = 0; j < 4; ++j)
+        for (int k = j + 1; k < 4; ++k) {
+          const auto a = static_cast<std::size_t>(t[static_cast<std::size_t>(j)]);
+          const auto b = static_cast<std::size_t>(t[static_cast<std::size_t>(k)]);
+          longest[v] = std::max(longest[v], norm(m.vertices[a] - m.vertices[b]));
+        }
     }
     if (env == 0) ++bad_tets;
     if (marked == 4) ++all_marked;
