@@ -156,8 +156,13 @@ DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshP
 //    was marked in the d-mesh); a vertex with two or more labels is marked: its target is the
 //    interface between its two labels, or the junction of its three or more;
 //  - an edge with both ends marked on no surface face (a face with one tet or between two
-//    labels) is bisected; its midpoint keeps the label around it and is not marked (one pass
-//    removes them all: labels travel to the pieces, and every new edge has an unmarked end);
+//    labels) is bisected when it is a diamond spine (the longest edge of every tet around it,
+//    so the pieces are BMT tets); its midpoint keeps the label around it and is not marked
+//    (labels travel to the pieces, and every new edge has an unmarked end). Any other such
+//    edge keeps its tets: its end farther from the input boundary loses its mark and stays put
+//    (measured on nested_spheres at level 13: bisecting those edges too made thin tets, down to
+//    18 degrees, that froze the compression around them: 46% of the interface vertices halted,
+//    13% with the mark dropped, and the interfaces' Hausdorff distance no larger);
 //  - a tet whose four vertices are still marked (all its edges on surfaces, as where three
 //    labels meet) takes the label of the rest of the star of one of its vertices when that
 //    rest has one label and the vertex is not on the hull (the vertex is then unmarked);
@@ -179,7 +184,8 @@ struct RegionLabelStats {
   int64_t centroid_labelled = 0;      // tets touching no E_r
   int64_t interface_vertices = 0;     // marked, two labels
   int64_t junction_vertices = 0;      // marked, three or more labels
-  int64_t edges_bisected = 0;         // internal edges with both ends marked
+  int64_t edges_bisected = 0;         // internal edges with both ends marked: diamond spines, bisected
+  int64_t unmarked_internal_edge_ends = 0;  // the others: an end's mark dropped
   int64_t relabelled_four_marked = 0; // tets with four marked vertices relabelled (see above)
   int64_t unmarked_four_marked = 0;   // marks dropped so that no tet has four marked vertices
   int64_t boundary_distance_queries = 0;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "dmesh/dmesh_internal.hpp"
+#include "dmesh/regions_internal.hpp"
 #include "tetpress/dmesh.hpp"
 #include "tetpress/errors.hpp"
 
@@ -18,89 +19,14 @@ namespace tetpress {
 namespace {
 
 using dmesh_detail::collect_sorted;
+using dmesh_detail::Marks;
 using dmesh_detail::edge_hi;
 using dmesh_detail::edge_key;
 using dmesh_detail::edge_lo;
-using dmesh_detail::Face;
 using dmesh_detail::kTetEdges;
-using dmesh_detail::kTetFaces;
 using dmesh_detail::WorkMesh;
 
 constexpr int32_t kMaxRegion = 63;
-
-struct LabelledFace {
-  Face face;
-  int32_t label;
-  friend auto operator<=>(const LabelledFace&, const LabelledFace&) = default;
-};
-
-// Label sets, marks and the internal edges with both ends marked, for the current labels.
-struct Marks {
-  std::vector<uint64_t> labels;  // per vertex
-  std::vector<uint8_t> marked;   // per vertex
-  std::vector<uint64_t> internal_marked_edges;  // sorted
-};
-
-Marks evaluate_marks(const WorkMesh& mesh, const std::vector<uint8_t>& dmesh_marked) {
-  const std::size_t nv = mesh.positions.size();
-  const std::size_t nt = mesh.tets.size();
-  Marks out;
-  out.labels.assign(nv, 0);
-  for (std::size_t v = 0; v < nv; ++v)
-    if (v < dmesh_marked.size() && dmesh_marked[v] != 0) out.labels[v] = 1;  // bit 0
-
-  // Every face with its tet's label, sorted: a face seen once is on the hull, a face seen
-  // twice with two labels is on a delimiting surface.
-  const std::vector<LabelledFace> faces = collect_sorted<LabelledFace>(nt, [&](std::size_t t, std::vector<LabelledFace>& f) {
-    const Tet& tet = mesh.tets[t];
-    for (const auto& k : kTetFaces)
-      f.push_back({dmesh_detail::sorted_face(tet[k[0]], tet[k[1]], tet[k[2]]), mesh.region[t]});
-  });
-  std::vector<uint64_t> surface_edges;
-  for (std::size_t i = 0; i < faces.size();) {
-    std::size_t j = i + 1;
-    while (j < faces.size() && faces[j].face == faces[i].face) ++j;
-    if (j - i > 2)
-      throw InvalidInput("dmesh: a face is shared by " + std::to_string(j - i) + " tets (non-conforming mesh)");
-    const Face& f = faces[i].face;
-    const bool hull = j - i == 1;
-    if (hull || faces[i].label != faces[i + 1].label) {
-      if (hull)
-        for (const int32_t v : f) out.labels[static_cast<std::size_t>(v)] |= 1;
-      surface_edges.push_back(edge_key(f[0], f[1]));
-      surface_edges.push_back(edge_key(f[0], f[2]));
-      surface_edges.push_back(edge_key(f[1], f[2]));
-    }
-    i = j;
-  }
-  std::sort(surface_edges.begin(), surface_edges.end());
-  surface_edges.erase(std::unique(surface_edges.begin(), surface_edges.end()), surface_edges.end());
-
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t t = r.begin(); t != r.end(); ++t) {
-      const uint64_t bit = uint64_t{1} << mesh.region[t];
-      for (const int32_t v : mesh.tets[t]) {
-        std::atomic_ref<uint64_t> slot(out.labels[static_cast<std::size_t>(v)]);
-        if ((slot.load(std::memory_order_relaxed) & bit) == 0) slot.fetch_or(bit, std::memory_order_relaxed);
-      }
-    }
-  });
-  out.marked.assign(nv, 0);
-  tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) { out.marked[v] = std::popcount(out.labels[v]) >= 2 ? 1 : 0; });
-
-  std::vector<uint64_t> edges = collect_sorted<uint64_t>(nt, [&](std::size_t t, std::vector<uint64_t>& e) {
-    const Tet& tet = mesh.tets[t];
-    for (const auto& k : kTetEdges) {
-      const int32_t a = tet[k[0]], b = tet[k[1]];
-      if (out.marked[static_cast<std::size_t>(a)] != 0 && out.marked[static_cast<std::size_t>(b)] != 0)
-        e.push_back(edge_key(a, b));
-    }
-  });
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  std::set_difference(edges.begin(), edges.end(), surface_edges.begin(), surface_edges.end(),
-                      std::back_inserter(out.internal_marked_edges));
-  return out;
-}
 
 }  // namespace
 
@@ -218,18 +144,35 @@ RegionLabels label_regions(DMesh& dmesh, const RegionSampleFn& sample, const Reg
     work.cell_data.push_back(values);
   }
   if (!has_level) work.level_slot = work.cell_data.size() + 1;  // no level array: nothing counts splits
-  Marks marks = evaluate_marks(work, dmesh.marked);
-  const std::vector<uint64_t> split = marks.internal_marked_edges;
-  if (!split.empty()) {
-    stats.edges_bisected = static_cast<int64_t>(split.size());
-    dmesh_detail::bisect_edges(work, split, std::vector<uint8_t>(split.size(), 1), [](const Vec3&) { return 0.0; });
-    for (std::size_t k = 0; k < split.size(); ++k) {
-      const auto a = static_cast<std::size_t>(edge_lo(split[k])), b = static_cast<std::size_t>(edge_hi(split[k]));
-      work.phi[nv + k] = 0.5 * (work.phi[a] + work.phi[b]);
+  std::vector<uint8_t> dmesh_marked = dmesh.marked;
+  Marks marks = dmesh_detail::evaluate_marks(work, dmesh_marked);
+  // The diamond spines among them are bisected: a diamond split keeps the BMT shapes; the
+  // midpoints keep the label around them, so they are not marked and every new edge has an
+  // unmarked end.
+  {
+    const std::vector<uint8_t> spine = dmesh_detail::diamond_spines(work.positions, work.tets, marks.internal_marked_edges);
+    std::vector<uint64_t> split;
+    for (std::size_t k = 0; k < spine.size(); ++k)
+      if (spine[k] != 0) split.push_back(marks.internal_marked_edges[k]);
+    if (!split.empty()) {
+      stats.edges_bisected = static_cast<int64_t>(split.size());
+      dmesh_detail::bisect_edges(work, split, std::vector<uint8_t>(split.size(), 1), [](const Vec3&) { return 0.0; });
+      for (std::size_t k = 0; k < split.size(); ++k) {
+        const auto a = static_cast<std::size_t>(edge_lo(split[k])), b = static_cast<std::size_t>(edge_hi(split[k]));
+        work.phi[nv + k] = 0.5 * (work.phi[a] + work.phi[b]);
+      }
+      dmesh_marked.resize(work.positions.size(), 0);
+      marks = dmesh_detail::evaluate_marks(work, dmesh_marked);
     }
-    std::vector<uint8_t> dmesh_marked = dmesh.marked;
-    dmesh_marked.resize(work.positions.size(), 0);
-    marks = evaluate_marks(work, dmesh_marked);
+  }
+  // Any other: its end farther from the input boundary loses its mark and stays put (bisecting
+  // the edge would make thin tets, which freeze the compression around them).
+  depth.resize(work.positions.size(), 0.0);
+  for (const uint64_t e : marks.internal_marked_edges) {
+    const auto a = static_cast<std::size_t>(edge_lo(e)), b = static_cast<std::size_t>(edge_hi(e));
+    if (marks.marked[a] == 0 || marks.marked[b] == 0) continue;  // an earlier edge unmarked an end
+    marks.marked[depth[a] >= depth[b] ? a : b] = 0;
+    ++stats.unmarked_internal_edge_ends;
   }
 
   // 5. No tet with four marked vertices (all its edges lie on surfaces, e.g. where three
@@ -256,7 +199,6 @@ RegionLabels label_regions(DMesh& dmesh, const RegionSampleFn& sample, const Reg
       }
       return mask;
     };
-    depth.resize(n_now, 0.0);
     for (std::size_t t = 0; t < work.tets.size(); ++t) {
       const Tet& tet = work.tets[t];
       int count = 0;

@@ -1,5 +1,6 @@
-// label_regions on two unit cubes sharing the face x = 1 (regions 1 and 2) in a BMT grid:
-// labels on the right side, marks on the interface, no four-marked tet, thread determinism.
+// label_regions on two unit cubes sharing the face x = 1 (regions 1 and 2) and on two nested
+// balls in BMT grids: labels on the right side, marks on the interface, no four-marked tet, the
+// internal doubly-marked edges split as diamonds or unmarked, thread determinism.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -68,6 +69,42 @@ std::vector<double> longest_incident_edge(const TetMesh& mesh) {
         h[i] = std::max(h[i], norm(mesh.vertices[i] - mesh.vertices[static_cast<std::size_t>(b)]));
       }
   return h;
+}
+
+// Edges with both ends marked whose every face is inside one label (no hull, no interface face).
+int64_t internal_marked_edges(const TetMesh& mesh, const std::vector<uint8_t>& marked) {
+  std::map<std::array<int32_t, 3>, std::pair<int, int32_t>> faces;  // count, label of the first tet
+  std::set<std::array<int32_t, 3>> surface;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    const Tet& tet = mesh.tets[t];
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<int32_t, 3> f{};
+      int k = 0;
+      for (int i = 0; i < 4; ++i)
+        if (i != skip) f[static_cast<std::size_t>(k++)] = tet[static_cast<std::size_t>(i)];
+      std::sort(f.begin(), f.end());
+      auto& entry = faces[f];
+      if (entry.first == 1 && entry.second != mesh.tet_region[t]) surface.insert(f);
+      ++entry.first;
+      entry.second = mesh.tet_region[t];
+    }
+  }
+  std::set<std::pair<int32_t, int32_t>> surface_edges;
+  for (const auto& [f, entry] : faces) {
+    EXPECT_LE(entry.first, 2);
+    if (entry.first == 1 || surface.count(f) != 0) {
+      surface_edges.insert({f[0], f[1]});
+      surface_edges.insert({f[0], f[2]});
+      surface_edges.insert({f[1], f[2]});
+    }
+  }
+  int64_t internal_marked = 0;
+  for (const auto& [f, entry] : faces)
+    for (const auto& e : {std::pair{f[0], f[1]}, std::pair{f[0], f[2]}, std::pair{f[1], f[2]}})
+      if (surface_edges.count(e) == 0 && marked[static_cast<std::size_t>(e.first)] &&
+          marked[static_cast<std::size_t>(e.second)])
+        ++internal_marked;
+  return internal_marked;
 }
 
 TEST(LabelRegions, TwoCubesAreLabelledAndTheirInterfaceMarked) {
@@ -144,38 +181,51 @@ TEST(LabelRegions, TwoCubesAreLabelledAndTheirInterfaceMarked) {
   EXPECT_GT(run.labels.stats.enveloped, 0);
 
   // No internal edge with both ends marked: an edge whose every face is inside one label.
-  std::map<std::array<int32_t, 3>, std::pair<int, int32_t>> faces;  // count, label of the first tet
-  std::set<std::array<int32_t, 3>> surface;
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-    const Tet& tet = mesh.tets[t];
-    for (int skip = 0; skip < 4; ++skip) {
-      std::array<int32_t, 3> f{};
-      int k = 0;
-      for (int i = 0; i < 4; ++i)
-        if (i != skip) f[static_cast<std::size_t>(k++)] = tet[static_cast<std::size_t>(i)];
-      std::sort(f.begin(), f.end());
-      auto& entry = faces[f];
-      if (entry.first == 1 && entry.second != mesh.tet_region[t]) surface.insert(f);
-      ++entry.first;
-      entry.second = mesh.tet_region[t];
+  EXPECT_EQ(internal_marked_edges(mesh, run.dmesh.marked), 0);
+}
+
+// A ball (region 1, radius 0.3) inside a ball (region 2, radius 0.45): a curved interface, so
+// the internal edges with both ends marked are of every kind.
+const Vec3 kInner{0.52, 0.49, 0.51}, kOuter{0.5, 0.5, 0.5};
+double outer_phi(const Vec3& p) { return norm(p - kOuter) - 0.45; }
+double inner_phi(const Vec3& p) { return norm(p - kInner) - 0.3; }
+RegionSample balls_sample(const Vec3& p) {
+  const double outer = outer_phi(p);
+  if (outer >= 0.0) return {0, outer};
+  return {inner_phi(p) < 0.0 ? 1 : 2, std::min(-outer, std::abs(inner_phi(p)))};
+}
+double balls_boundary_distance(const Vec3& p, int32_t region) {
+  return region == 1 ? std::abs(inner_phi(p)) : std::min(std::abs(inner_phi(p)), std::abs(outer_phi(p)));
+}
+
+TEST(LabelRegions, InternalEdgesAreSplitAsDiamondsOrLoseAMark) {
+  int64_t bisected = 0, unmarked = 0;
+  for (const int level : {10, 11, 12}) {
+    SCOPED_TRACE("level " + std::to_string(level));
+    const BmtGrid grid = build_bmt(Box3{{0, 0, 0}, {1, 1, 1}}, BmtParams{0.0, level, 0}, [](const Vec3& c, double r) {
+      return std::abs(outer_phi(c)) <= r || std::abs(inner_phi(c)) <= r;
+    });
+    DMesh d = build_dmesh(extract_bmt_mesh(grid), outer_phi);
+    const RegionLabels labels = label_regions(d, balls_sample, balls_boundary_distance);
+    bisected += labels.stats.edges_bisected;
+    unmarked += labels.stats.unmarked_internal_edge_ends;
+    // Only diamond splits: every tet is still a BMT tet (a midpoint split of another edge goes
+    // below 45 degrees, down to 18).
+    const auto [lo, hi] = dmesh_test::dihedral_range(d.mesh);
+    EXPECT_GT(lo, 45.0 - 1e-6);
+    EXPECT_LT(hi, 120.0 + 1e-6);
+    EXPECT_EQ(internal_marked_edges(d.mesh, d.marked), 0);
+    int64_t four_marked = 0;
+    for (const Tet& t : d.mesh.tets) {
+      int marked = 0;
+      for (const int32_t v : t) marked += d.marked[static_cast<std::size_t>(v)];
+      four_marked += marked == 4 ? 1 : 0;
     }
+    EXPECT_EQ(four_marked, 0);
   }
-  std::set<std::pair<int32_t, int32_t>> surface_edges;
-  for (const auto& [f, entry] : faces) {
-    ASSERT_LE(entry.first, 2);
-    if (entry.first == 1 || surface.count(f) != 0) {
-      surface_edges.insert({f[0], f[1]});
-      surface_edges.insert({f[0], f[2]});
-      surface_edges.insert({f[1], f[2]});
-    }
-  }
-  int64_t internal_marked = 0;
-  for (const auto& [f, entry] : faces)
-    for (const auto& e : {std::pair{f[0], f[1]}, std::pair{f[0], f[2]}, std::pair{f[1], f[2]}})
-      if (surface_edges.count(e) == 0 && run.dmesh.marked[static_cast<std::size_t>(e.first)] &&
-          run.dmesh.marked[static_cast<std::size_t>(e.second)])
-        ++internal_marked;
-  EXPECT_EQ(internal_marked, 0);
+  // Both repairs were exercised.
+  EXPECT_GT(bisected, 0);
+  EXPECT_GT(unmarked, 0);
 }
 
 TEST(LabelRegions, SameResultForAnyThreadCount) {
