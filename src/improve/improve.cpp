@@ -29,9 +29,9 @@ struct MeshFigures {
   int64_t not_positive = 0;  // exact predicate
 };
 
-// Dihedral range (as tetquality: atan2 form), minimum q, tets below the target, exactly
-// non-positive tets.
+// Dihedral range, minimum q, tets below the target, exactly non-positive tets.
 MeshFigures measure(const TetMesh& mesh, const ImproveParams& params) {
+  const improve_detail::QualityWeights weights{params.max_angle_weight, params.radius_ratio_weight};
   return tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, mesh.tets.size(), 4096), MeshFigures{},
       [&](const tbb::blocked_range<std::size_t>& r, MeshFigures f) {
@@ -39,18 +39,11 @@ MeshFigures measure(const TetMesh& mesh, const ImproveParams& params) {
         for (std::size_t t = r.begin(); t != r.end(); ++t) {
           const Tet& k = mesh.tets[t];
           const std::array<Vec3, 4> p{x[at(k[0])], x[at(k[1])], x[at(k[2])], x[at(k[3])]};
-          const double v6 = signed_volume6(p[0], p[1], p[2], p[3]);
-          for (const auto& [i, j, a, b] : improve_detail::kEdgeWings) {
-            const Vec3 e = p[static_cast<std::size_t>(j)] - p[static_cast<std::size_t>(i)];
-            const Vec3 u = cross(e, p[static_cast<std::size_t>(a)] - p[static_cast<std::size_t>(i)]);
-            const Vec3 w = cross(e, p[static_cast<std::size_t>(b)] - p[static_cast<std::size_t>(i)]);
-            const double angle = std::atan2(norm(e) * std::abs(v6), dot(u, w)) * (180.0 / M_PI);
-            f.min_dihedral = std::min(f.min_dihedral, angle);
-            f.max_dihedral = std::max(f.max_dihedral, angle);
-          }
-          const double q = improve_detail::tet_quality(p, {params.max_angle_weight, params.radius_ratio_weight});
-          f.min_quality = std::min(f.min_quality, q);
-          if (q < params.target_quality_deg) ++f.below_target;
+          const improve_detail::TetMeasures m = improve_detail::measure_tet(p, weights);
+          f.min_dihedral = std::min(f.min_dihedral, m.min_dihedral_deg);
+          f.max_dihedral = std::max(f.max_dihedral, m.max_dihedral_deg);
+          f.min_quality = std::min(f.min_quality, m.quality);
+          if (m.quality < params.target_quality_deg) ++f.below_target;
           if (detail::orient3d(p[0], p[1], p[2], p[3]) <= 0) ++f.not_positive;
         }
         return f;

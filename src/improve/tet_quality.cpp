@@ -135,6 +135,29 @@ double tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, c
   return combine(terms_of(shape, w), w);
 }
 
+TetMeasures measure_tet(const std::array<Vec3, 4>& p, const QualityWeights& w) {
+  TetMeasures m;
+  Shape shape;
+  if (analyse(p, w.radius_ratio > 0.0, shape)) {
+    const Terms t = terms_of(shape, w);
+    m.quality = combine(t, w);
+    m.min_dihedral_deg = t.angles.min_deg;
+    m.max_dihedral_deg = t.angles.max_deg;
+    return m;
+  }
+  const double v6 = signed_volume6(p[0], p[1], p[2], p[3]);
+  m.min_dihedral_deg = 180.0;
+  for (const auto& [i, j, a, b] : kEdgeWings) {
+    const Vec3 e = p[static_cast<std::size_t>(j)] - p[static_cast<std::size_t>(i)];
+    const Vec3 u = cross(e, p[static_cast<std::size_t>(a)] - p[static_cast<std::size_t>(i)]);
+    const Vec3 v = cross(e, p[static_cast<std::size_t>(b)] - p[static_cast<std::size_t>(i)]);
+    const double angle = std::atan2(norm(e) * std::abs(v6), dot(u, v)) * kDegrees;
+    m.min_dihedral_deg = std::min(m.min_dihedral_deg, angle);
+    m.max_dihedral_deg = std::max(m.max_dihedral_deg, angle);
+  }
+  return m;
+}
+
 QualityGradient tet_quality_gradient(const std::array<Vec3, 4>& p, int corner, const QualityWeights& w) {
   QualityGradient out;
   Shape shape;

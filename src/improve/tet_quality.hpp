@@ -30,6 +30,16 @@ inline double tet_quality(const std::array<Vec3, 4>& p, const QualityWeights& w)
   return tet_quality(p[0], p[1], p[2], p[3], w);
 }
 
+// q with the smallest and largest dihedral angles (degrees, to about 1e-6 degrees: as
+// ../shared/tools/tetquality's to its printed digits); an invalid tet gets them from the exact
+// atan2 formula and q = kInvalidQuality.
+struct TetMeasures {
+  double quality = kInvalidQuality;
+  double min_dihedral_deg = 0.0;
+  double max_dihedral_deg = 0.0;
+};
+TetMeasures measure_tet(const std::array<Vec3, 4>& p, const QualityWeights& w);
+
 struct QualityGradient {
   double quality = kInvalidQuality;
   Vec3 gradient;  // d q / d p[corner], degrees per model length (zero for an invalid tet)

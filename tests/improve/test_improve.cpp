@@ -45,9 +45,9 @@ TEST(Improve, JitteredBoxGetsBetter) {
   const QualitySummary after = summarize_quality(mesh);
   expect_valid(mesh);
   EXPECT_EQ(after.n_inverted + after.n_zero_volume + after.n_nonpositive, 0);
-  EXPECT_NEAR(r.stats.min_dihedral_before_deg, before.min_dihedral_deg, 1e-9);
-  EXPECT_NEAR(r.stats.min_dihedral_after_deg, after.min_dihedral_deg, 1e-9);
-  EXPECT_NEAR(r.stats.max_dihedral_after_deg, after.max_dihedral_deg, 1e-9);
+  EXPECT_NEAR(r.stats.min_dihedral_before_deg, before.min_dihedral_deg, 1e-5);  // the stage's acos: 2e-8 rad
+  EXPECT_NEAR(r.stats.min_dihedral_after_deg, after.min_dihedral_deg, 1e-5);
+  EXPECT_NEAR(r.stats.max_dihedral_after_deg, after.max_dihedral_deg, 1e-5);
   EXPECT_GT(after.min_dihedral_deg, before.min_dihedral_deg + 10.0);
   EXPECT_LT(after.max_dihedral_deg, before.max_dihedral_deg - 10.0);
   EXPECT_GT(r.stats.min_quality_after_deg, r.stats.min_quality_before_deg);
@@ -174,8 +174,8 @@ TEST(ImproveModel, CompressedSpot) {
   const ImproveStats& s = improved.stats.improve;
   const QualitySummary q = summarize_quality(improved.mesh);
   EXPECT_EQ(q.n_inverted + q.n_zero_volume + q.n_nonpositive, 0);
-  EXPECT_NEAR(s.min_dihedral_before_deg, summarize_quality(compressed.mesh).min_dihedral_deg, 1e-9);
-  EXPECT_NEAR(s.min_dihedral_after_deg, q.min_dihedral_deg, 1e-9);
+  EXPECT_NEAR(s.min_dihedral_before_deg, summarize_quality(compressed.mesh).min_dihedral_deg, 1e-5);
+  EXPECT_NEAR(s.min_dihedral_after_deg, q.min_dihedral_deg, 1e-5);
   EXPECT_GE(q.min_dihedral_deg, 20.0);   // 13.7 after compression
   EXPECT_LE(q.max_dihedral_deg, 135.0);  // 153.4 after compression
   EXPECT_GT(s.pending_placed, s.pending / 2);
