@@ -110,7 +110,22 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
   SmoothingOutcome outcome;
   const int32_t v = sv.vertex;
   Vec3 x = w.positions[at(v)];
-  double fx = star_quality(w, v, star, x, params.weight, -std::numeric_limits<double>::infinity());
+  // The star worst first (re-sorted at every ascent step): a candidate that does not beat the
+  // minimum usually fails on one of the worst tets, and star_quality stops there.
+  s.ordered.clear();
+  s.quality.clear();
+  double fx = std::numeric_limits<double>::infinity();
+  for (const int32_t t : star) {
+    const double q = tet_quality(corners_with(w, w.topology.tet(t), v, x), params.weight);
+    s.quality.push_back(q);
+    fx = std::min(fx, q);
+  }
+  s.order.resize(star.size());
+  std::iota(s.order.begin(), s.order.end(), 0);
+  std::sort(s.order.begin(), s.order.end(), [&](int32_t a, int32_t b) {
+    return s.quality[at(a)] < s.quality[at(b)] || (s.quality[at(a)] == s.quality[at(b)] && a < b);
+  });
+  for (const int32_t i : s.order) s.ordered.push_back(star[at(i)]);
   outcome.quality_before = fx;
   outcome.quality_after = fx;
   if (sv.role == VertexRole::fixed || star.empty() || fx == kInvalidQuality) return outcome;
@@ -157,7 +172,7 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
     y = on_target ? w.target(v, raw).closest : raw;
     if (!is_finite(y) || y == x) return kInvalidQuality;
     const double bound = fx + params.min_improvement;
-    const double q = star_quality(w, v, star, y, params.weight, bound);
+    const double q = star_quality(w, v, s.ordered, y, params.weight, bound);
     if (q <= bound) return kInvalidQuality;
     if (sv.pending && gap_at(y) > pending_gap) return kInvalidQuality;
     if (on_target) {
@@ -233,6 +248,8 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
       if (m == active.size() || s.quality[at(i)] > f + params.active_window) break;
       active[m++] = constrain(s.gradient[at(i)]);
     }
+    s.ordered.clear();
+    for (const int32_t i : s.order) s.ordered.push_back(star[at(i)]);
     const Vec3 d = min_norm_point(std::span<const Vec3>(active.data(), m));
     const double dd = squared_norm(d);
     if (!(dd > 1e-20)) break;  // a local optimum of the minimum

@@ -45,6 +45,7 @@ struct SmoothingScratch {
   std::vector<double> quality;
   std::vector<Vec3> gradient;
   std::vector<int32_t> order;
+  std::vector<int32_t> ordered;  // the star's tets, worst first
 };
 
 struct SmoothingOutcome {
