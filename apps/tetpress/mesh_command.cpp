@@ -232,11 +232,17 @@ nlohmann::json improve_json(const PipelineStats& stats) {
   if (!stats.improved) return {{"run", false}};
   const ImproveStats& s = stats.improve;
   nlohmann::json removals = nlohmann::json::object();
-  int64_t total_removals = 0;
-  for (std::size_t n = 3; n < s.edge_removals.size(); ++n) {
-    if (s.edge_removals[n] == 0) continue;
-    removals[std::to_string(n)] = s.edge_removals[n];
-    total_removals += s.edge_removals[n];
+  nlohmann::json hull_removals = nlohmann::json::object();
+  int64_t total_removals = 0, total_hull_removals = 0;
+  for (std::size_t n = 1; n < s.edge_removals.size(); ++n) {
+    if (s.edge_removals[n] != 0) {
+      removals[std::to_string(n)] = s.edge_removals[n];
+      total_removals += s.edge_removals[n];
+    }
+    if (s.hull_edge_removals[n] != 0) {
+      hull_removals[std::to_string(n)] = s.hull_edge_removals[n];
+      total_hull_removals += s.hull_edge_removals[n];
+    }
   }
   return {{"run", true},
           {"min_dihedral_before_deg", s.min_dihedral_before_deg},
@@ -253,7 +259,12 @@ nlohmann::json improve_json(const PipelineStats& stats) {
           {"rounds", s.rounds},
           {"edge_removals", total_removals},
           {"edge_removals_by_ring_size", removals},
+          {"hull_edge_removals", total_hull_removals},
+          {"hull_edge_removals_by_ring_size", hull_removals},
           {"flips_2_3", s.flips_23},
+          {"relabelled_junction_tets", s.relabelled},
+          {"vertices_inserted", s.edge_splits[0] + s.edge_splits[1]},
+          {"vertices_inserted_on_surfaces", s.edge_splits[1]},
           {"flip_attempts", s.flip_attempts},
           {"smoothing_moves", s.smoothing_moves},
           {"vertices_smoothed", s.vertices_smoothed},
@@ -390,12 +401,13 @@ int run_mesh(const MeshCommandOptions& options) {
       const ImproveStats& s = result.stats.improve;
       int64_t removals = 0;
       for (const int64_t count : s.edge_removals) removals += count;
+      for (const int64_t count : s.hull_edge_removals) removals += count;
       std::cerr << fmt::format("tetpress: improvement {:.2f}..{:.2f} -> {:.2f}..{:.2f} deg in {:.2f} s: {} edge removals, "
-                               "{} 2-3 flips, {} smoothing moves, {} of {} halted placed, {} rounds\n",
+                               "{} 2-3 flips, {} smoothing moves, {} vertices inserted, {} of {} halted placed, {} rounds\n",
                                s.min_dihedral_before_deg, s.max_dihedral_before_deg, s.min_dihedral_after_deg,
                                s.max_dihedral_after_deg, s.seconds, with_thousands(removals), with_thousands(s.flips_23),
-                               with_thousands(s.smoothing_moves), with_thousands(s.pending_placed),
-                               with_thousands(s.pending), s.rounds);
+                               with_thousands(s.smoothing_moves), with_thousands(s.edge_splits[0] + s.edge_splits[1]),
+                               with_thousands(s.pending_placed), with_thousands(s.pending), s.rounds);
     }
     std::cerr << fmt::format("tetpress: dihedral angles {:.2f}..{:.2f} deg, radius ratio min {:.3f}, inverted {}\n",
                              quality.min_dihedral_deg, quality.max_dihedral_deg, quality.min_radius_ratio,

@@ -510,6 +510,7 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
     const ImproveStats& s = improved.stats;
     int64_t removals = 0;
     for (const int64_t count : s.edge_removals) removals += count;
+    for (const int64_t count : s.hull_edge_removals) removals += count;
     spdlog::info("improve: dihedral {:.2f}..{:.2f} -> {:.2f}..{:.2f} deg, {} tets below target -> {}, {} edge removals, "
                  "{} 2-3 flips, {} smoothing moves, {} of {} halted placed, {} rounds",
                  s.min_dihedral_before_deg, s.max_dihedral_before_deg, s.min_dihedral_after_deg, s.max_dihedral_after_deg,
