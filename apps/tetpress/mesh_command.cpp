@@ -257,6 +257,7 @@ nlohmann::json improve_json(const PipelineStats& stats) {
           {"tets_before", s.tets_before},
           {"tets_after", s.tets_after},
           {"rounds", s.rounds},
+          {"free_vertices_fixed", s.free_vertices_fixed},
           {"edge_removals", total_removals},
           {"edge_removals_by_ring_size", removals},
           {"hull_edge_removals", total_hull_removals},

@@ -51,7 +51,7 @@ namespace tetpress {
 
 // What a vertex may do.
 enum class VertexRole : uint8_t {
-  free,     // interior: moves anywhere its star allows
+  free,     // interior: moves anywhere its star allows (kept fixed when on the hull or an interface)
   surface,  // on its target surface: moves within it
   curve,    // on a junction curve: moves along it
   fixed,    // never moves (junction points, hull vertices off the input)
@@ -132,6 +132,7 @@ struct ImproveStats {
   int64_t flip_attempts = 0;        // worklist tets tried
   int64_t smoothing_moves = 0;      // accepted ascent steps and centroid moves
   int64_t vertices_smoothed = 0;    // smoothing calls that moved their vertex
+  int64_t free_vertices_fixed = 0;  // free vertices on the hull or an interface, kept in place
   int64_t pending = 0;              // pending vertices on input
   int64_t pending_placed = 0;       // of them, now on their target
   double max_pending_distance_after = 0.0;  // largest distance left by a pending vertex

@@ -44,6 +44,23 @@ Schedule::Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const I
       params_(params),
       stats_(stats) {
   input_vertices_ = positions_.size();
+  // A free vertex on the hull or on a face between two labels would move that surface: it
+  // stays where it is.
+  {
+    std::vector<uint8_t> bounding(positions_.size(), 0);
+    for (std::size_t t = 0; t < topology_.slot_count(); ++t) {
+      if (!topology_.alive(static_cast<int32_t>(t))) continue;
+      const Tet& k = topology_.tet(static_cast<int32_t>(t));
+      for (int i = 0; i < 4; ++i)
+        if (!topology_.interior_face(static_cast<int32_t>(t), i))
+          for (int j = 1; j < 4; ++j) bounding[at(k[static_cast<std::size_t>((i + j) % 4)])] = 1;
+    }
+    for (std::size_t v = 0; v < roles_.size(); ++v)
+      if (roles_[v] == VertexRole::free && bounding[v] != 0) {
+        roles_[v] = VertexRole::fixed;
+        ++stats_.free_vertices_fixed;
+      }
+  }
   if (user_target_) target_ = [this](int32_t v, const Vec3& p) { return user_target_(origin(v), p); };
   weights_ = {params.max_angle_weight, params.radius_ratio_weight};
   smoothing_.weight = weights_;
@@ -228,13 +245,30 @@ void Schedule::apply(const FlipPlan& plan) {
 bool Schedule::try_relabel_flip(int32_t t, EdgeRemovalScratch& scratch) {
   const Tet tet = topology_.tet(t);
   for (const int32_t v : tet)
-    if (roles_[at(v)] != VertexRole::curve && roles_[at(v)] != VertexRole::fixed) return false;
+    if (roles_[at(v)] == VertexRole::free || pending_[at(v)] != 0) return false;
   const int32_t own = topology_.label(t);
   std::vector<int32_t> labels;
   for (int i = 0; i < 4; ++i)
     if (const int32_t n = topology_.neighbour(t, i); n != kNoTet && topology_.label(n) != own) labels.push_back(topology_.label(n));
   sort_unique(labels);
+  // Every corner must keep both labels around it (another tet of each), so that it stays
+  // where the two regions meet and its constraint stays right.
+  std::vector<int32_t> star;
+  const auto corners_keep = [&](int32_t label) {
+    for (const int32_t v : tet) {
+      topology_.star(v, star);
+      bool has_own = false, has_label = false;
+      for (const int32_t s : star) {
+        if (s == t) continue;
+        has_own = has_own || topology_.label(s) == own;
+        has_label = has_label || topology_.label(s) == label;
+      }
+      if (!has_own || !has_label) return false;
+    }
+    return true;
+  };
   for (const int32_t label : labels) {
+    if (!corners_keep(label)) continue;
     topology_.set_label(t, label);
     const FlipPlan plan = best_flip(t, scratch);
     if (plan.kind != FlipKind::none) {

@@ -175,6 +175,12 @@ class RegionTargets {
       default: return VertexRole::surface;
     }
   }
+  // Whether v lies where two or more labels meet (or on the hull), marked or not: the
+  // labelling may drop a mark and keep the vertex in place.
+  bool between_labels(int32_t vertex) const {
+    const auto v = static_cast<std::size_t>(vertex);
+    return v < labels_.size() && std::popcount(labels_[v]) >= 2;
+  }
   ConstraintPoint constraint(int32_t vertex, const Vec3& p) const {
     ConstraintPoint c;
     c.closest = query(vertex, p, &c.direction).closest;
@@ -482,6 +488,10 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
         constraints.pending[v] = result.arrived[v] ? 0 : 1;
       } else if (hull_vertex[v]) {
         constraints.role[v] = VertexRole::fixed;
+      } else if (targets && targets->between_labels(static_cast<int32_t>(v))) {
+        // Its mark dropped by the labelling (it stayed put): placed on its target if the star allows.
+        constraints.role[v] = targets->role(static_cast<int32_t>(v));
+        constraints.pending[v] = 1;
       }
     }
     constraints.target = [&](int32_t, const Vec3& p) {

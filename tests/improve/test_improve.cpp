@@ -117,6 +117,30 @@ TEST(Improve, InterfacesAndLabelsAreKept) {
   EXPECT_NEAR(after1, volume1, 1e-9 * volume1);
 }
 
+// Free vertices on the hull or on an interface (roles given as free) are kept in place.
+TEST(Improve, FreeVerticesOnSurfacesStay) {
+  TetMesh mesh = kuhn_box(4, 3, 3, 0.45, 13);
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    Vec3 c;
+    for (const int32_t v : mesh.tets[t]) c += mesh.vertices[at(v)];
+    mesh.tet_region[t] = c.x / 4.0 < 2.0 ? 1 : 2;
+  }
+  const std::vector<Vec3> start = mesh.vertices;
+  std::vector<uint8_t> on_surface(mesh.vertices.size(), 0);
+  for (const auto& [face, pair] : interface_faces(mesh))
+    for (const int32_t v : face) on_surface[at(v)] = 1;
+  for (const auto& [face, label] : hull_faces(mesh))
+    for (const int32_t v : face) on_surface[at(v)] = 1;
+  const ImproveResult r = improve_mesh(mesh, {});
+  EXPECT_GT(r.stats.smoothing_moves, 0);
+  EXPECT_EQ(r.stats.free_vertices_fixed, std::count(on_surface.begin(), on_surface.end(), uint8_t{1}));
+  expect_valid(mesh);
+  for (std::size_t v = 0; v < start.size(); ++v)
+    if (on_surface[v] != 0) {
+      EXPECT_EQ(mesh.vertices[v], start[v]) << "vertex " << v;
+    }
+}
+
 TEST(Improve, SameResultForAnyThreadCount) {
   const TetMesh start = kuhn_box(6, 5, 5, 0.45, 21);
   TetMesh one = start, two = start;
