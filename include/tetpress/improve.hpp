@@ -28,8 +28,13 @@
 //     2n - 4 tets of the best triangulation of the ring polygon, dynamic programming over the
 //     sub-polygons; n = 3 is the 3-2 flip, n = 4 the 4-4 flip) and the 2-3 flips of its four
 //     faces, when it raises the minimum quality of the tets it replaces. Only edges whose ring
-//     is closed and of one label, and faces between two tets of one label, are flipped: no flip
-//     crosses the hull or a region interface, which stay exactly as they are.
+//     is of one label, and faces between two tets of one label, are flipped: no flip crosses a
+//     region interface; a hull edge only where its two hull faces are flat within
+//     boundary_flatness of its length. A tet below insertion_below_deg that no flip improves
+//     is tried relabelled (when its corners are all constrained) and then split (insertion).
+// The first flips_first_rounds rounds do step 3 before step 2: right after compression most
+// worklist tets are fixed by a 4-4 flip, which is cheaper than smoothing them (spot -l 19:
+// 493K tets below the target; the stage takes 17.6 s instead of 30.6 s).
 // New tets below the target join the worklist. The stage ends when a round changes nothing,
 // when stall_rounds rounds in a row neither raise the worst quality nor shrink the worklist,
 // or after max_rounds.
@@ -84,6 +89,7 @@ struct ImproveParams {
   double stall_quality_deg = 0.01;   // worst q by this much nor shrink the worklist
   bool flips = true;                 // edge removal and 2-3 flips
   bool smoothing = true;             // vertex smoothing
+  int flips_first_rounds = 1;        // the first rounds flip before they smooth (the others smooth first)
   int max_ring = 10;                 // largest edge ring removed (n, >= 3)
   // Hull edges are removed (the 2-2 flip of two hull faces, with the tets beneath) only where
   // the two faces are flat within this fraction of the edge length (0: never); see flips.hpp.
@@ -97,7 +103,7 @@ struct ImproveParams {
   int line_search_steps = 8;         // step halvings tried per ascent step
   double active_window_deg = 0.5;    // smoothing: tets within this of the worst steer the step
   double feature_tolerance = 0.2;    // surface-edge midpoint distance allowed, times edge length
-  double pending_floor_deg = 25.0;   // placement keeps the star above min(its quality, this)
+  double pending_floor_deg = 26.0;   // placement keeps the star above min(its quality, this)
   double min_improvement_deg = 1e-4; // a flip or a move must raise the local minimum this much
 };
 

@@ -245,30 +245,25 @@ void Schedule::apply(const FlipPlan& plan) {
 bool Schedule::try_relabel_flip(int32_t t, EdgeRemovalScratch& scratch) {
   const Tet tet = topology_.tet(t);
   for (const int32_t v : tet)
-    if (roles_[at(v)] == VertexRole::free || pending_[at(v)] != 0) return false;
+    if (roles_[at(v)] == VertexRole::free) return false;  // pending corners are fine
   const int32_t own = topology_.label(t);
   std::vector<int32_t> labels;
   for (int i = 0; i < 4; ++i)
     if (const int32_t n = topology_.neighbour(t, i); n != kNoTet && topology_.label(n) != own) labels.push_back(topology_.label(n));
   sort_unique(labels);
-  // Every corner must keep both labels around it (another tet of each), so that it stays
-  // where the two regions meet and its constraint stays right.
+  // Every corner must already have a tet of the new label around it: no vertex joins a
+  // surface its constraint does not follow (a corner may leave one: it stays constrained).
   std::vector<int32_t> star;
-  const auto corners_keep = [&](int32_t label) {
+  const auto corners_have = [&](int32_t label) {
     for (const int32_t v : tet) {
       topology_.star(v, star);
-      bool has_own = false, has_label = false;
-      for (const int32_t s : star) {
-        if (s == t) continue;
-        has_own = has_own || topology_.label(s) == own;
-        has_label = has_label || topology_.label(s) == label;
-      }
-      if (!has_own || !has_label) return false;
+      if (std::none_of(star.begin(), star.end(), [&](int32_t s) { return s != t && topology_.label(s) == label; }))
+        return false;
     }
     return true;
   };
   for (const int32_t label : labels) {
-    if (!corners_keep(label)) continue;
+    if (!corners_have(label)) continue;
     topology_.set_label(t, label);
     const FlipPlan plan = best_flip(t, scratch);
     if (plan.kind != FlipKind::none) {
@@ -445,16 +440,25 @@ int Schedule::run() {
       round.placed = place_pending_vertices();
     }
     rebuild_worklist(touched_);
-    if (params_.smoothing) {
+    const auto smooth = [&] {
+      if (!params_.smoothing) return;
       const Stopwatch watch(stats_.smoothing_seconds);
-      round.smoothing_moves = smooth_worklist();
-    }
-    rebuild_worklist(touched_);
-    if (params_.flips) {
+      round.smoothing_moves += smooth_worklist();
+      rebuild_worklist(touched_);
+    };
+    const auto flip = [&] {
+      if (!params_.flips) return;
       const Stopwatch watch(stats_.flip_seconds);
-      round.flips = flip_worklist();
+      round.flips += flip_worklist();
+      rebuild_worklist(touched_);
+    };
+    if (rounds < params_.flips_first_rounds) {
+      flip();
+      smooth();
+    } else {
+      smooth();
+      flip();
     }
-    rebuild_worklist(touched_);
     round.worklist = static_cast<int64_t>(worklist_.size());
     round.min_quality = params_.target_quality_deg;
     for (const int32_t t : worklist_) round.min_quality = std::min(round.min_quality, quality_[at(t)]);

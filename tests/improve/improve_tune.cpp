@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
     else if (key == "rounds") params.max_rounds = static_cast<int>(value);
     else if (key == "flips") params.flips = value != 0.0;
     else if (key == "smoothing") params.smoothing = value != 0.0;
+    else if (key == "flips_first") params.flips_first_rounds = static_cast<int>(value);
     else if (key == "ring") params.max_ring = static_cast<int>(value);
     else if (key == "iterations") params.smoothing_iterations = static_cast<int>(value);
     else if (key == "steps") params.line_search_steps = static_cast<int>(value);
