@@ -263,7 +263,7 @@ nlohmann::json improve_json(const PipelineStats& stats) {
           {"hull_edge_removals", total_hull_removals},
           {"hull_edge_removals_by_ring_size", hull_removals},
           {"flips_2_3", s.flips_23},
-          {"relabelled_junction_tets", s.relabelled},
+          {"relabelled_tets", s.relabelled},
           {"vertices_inserted", s.edge_splits[0] + s.edge_splits[1]},
           {"vertices_inserted_on_surfaces", s.edge_splits[1]},
           {"flip_attempts", s.flip_attempts},

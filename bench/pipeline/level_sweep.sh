@@ -3,6 +3,7 @@
 # per stage, dihedral range after compression and after the improvement stage (tetpress's
 # report, which agrees with ../shared/tools/tetquality), H / finest edge and the volume error.
 # Usage: bench/pipeline/level_sweep.sh [build_dir] [model:level,level,... ...]
+#   a level ending in % is an edge length (-e) instead.
 #   default: spot at levels 12..19 (all three residues mod 3).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -24,11 +25,13 @@ for entry in "${cases[@]}"; do
   name="$(basename "$model")"
   case "$name" in multi.json | *.msh) name="$(basename "$(dirname "$model")")" ;; esac
   for level in ${levels//,/ }; do
-    /usr/bin/time -f '%e %M' -o "$work/time" "$tetpress" "$model" -o "$work/mesh.msh" -l "$level" --report "$work/report.json" -q
+    resolution=(-l "$level")
+    case "$level" in *%) resolution=(-e "$level") ;; esac
+    /usr/bin/time -f '%e %M' -o "$work/time" "$tetpress" "$model" -o "$work/mesh.msh" "${resolution[@]}" --report "$work/report.json" -q
     read -r wall rss_kb < "$work/time"
     /usr/bin/python3 - "$work/report.json" "$name" "$level" "$rss_kb" <<'PY'
 import json, sys
-r = json.load(open(sys.argv[1])); name, level, rss_kb = sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
+r = json.load(open(sys.argv[1])); name, level, rss_kb = sys.argv[2], sys.argv[3], int(sys.argv[4])
 s, q, c, f, i = r["seconds"], r["quality"], r["compress"], r["fidelity"], r["improve"]
 tets = q["tets"]
 before = f"{i.get('min_dihedral_before_deg', q['min_dihedral_deg']):.2f}/{i.get('max_dihedral_before_deg', q['max_dihedral_deg']):.2f}"

@@ -134,7 +134,7 @@ struct ImproveStats {
   std::array<int64_t, 16> hull_edge_removals{};  // the same for hull edges (by tets around them)
   int64_t flips_23 = 0;
   std::array<int64_t, 2> edge_splits{};  // vertices inserted on interior / surface edges
-  int64_t relabelled = 0;  // tets on junction curves given a neighbour's label to be flipped
+  int64_t relabelled = 0;  // tets with constrained corners given a neighbour's label to be flipped
   int64_t flip_attempts = 0;        // worklist tets tried
   int64_t smoothing_moves = 0;      // accepted ascent steps and centroid moves
   int64_t vertices_smoothed = 0;    // smoothing calls that moved their vertex

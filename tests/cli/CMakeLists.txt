@@ -27,5 +27,5 @@ target_compile_definitions(test_mesh_multi PRIVATE TETPRESS_DATA_DIR="${TETPRESS
   TETPRESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TETPRESS_BINARY="$<TARGET_FILE:tetpress>"
   TETPRESS_TETQUALITY="${PROJECT_SOURCE_DIR}/../shared/tools/tetquality")
 add_dependencies(test_mesh_multi tetpress)
-gtest_discover_tests(test_mesh_multi TEST_FILTER "-*MeshMultiFine*" PROPERTIES LABELS regression TIMEOUT 900)
-gtest_discover_tests(test_mesh_multi TEST_FILTER "*MeshMultiFine*" TEST_SUFFIX ".slow" PROPERTIES LABELS slow TIMEOUT 1800)
+gtest_discover_tests(test_mesh_multi TEST_FILTER "-*MeshMultiFine*:*MeshMultiLevelsFine*" PROPERTIES LABELS regression TIMEOUT 900)
+gtest_discover_tests(test_mesh_multi TEST_FILTER "*MeshMultiFine*:*MeshMultiLevelsFine*" TEST_SUFFIX ".slow" PROPERTIES LABELS slow TIMEOUT 1800)

@@ -141,6 +141,33 @@ TEST(Improve, FreeVerticesOnSurfacesStay) {
     }
 }
 
+// A needle of label 2 in a ring of label 1 around a long edge, all corners constrained (here
+// fixed): no flip crosses the interface, so the needle takes its neighbours' label and the
+// 4-4 flip removes the edge.
+TEST(Improve, ThinTetWithConstrainedCornersIsRelabelledAndFlipped) {
+  TetMesh mesh = improve_test::edge_star(improve_test::regular_ring(4, 0.5), 1.5);
+  mesh.tet_region = {1, 1, 2, 1};
+  const double volume = total_volume(mesh);
+  ImproveConstraints c;
+  c.role.assign(mesh.vertices.size(), VertexRole::fixed);
+  ImproveParams params;
+  params.insertion = false;
+  TetMesh plain = mesh;
+  params.target_quality_deg = 60.0;
+  params.insertion_below_deg = 0.0;  // relabelling is tried only below this
+  const ImproveResult without = improve_mesh(plain, c, params);
+  EXPECT_EQ(without.stats.relabelled, 0);
+  EXPECT_EQ(plain.tets, mesh.tets);
+  params.insertion_below_deg = 60.0;
+  const ImproveResult r = improve_mesh(mesh, c, params);
+  EXPECT_EQ(r.stats.relabelled, 1);
+  EXPECT_EQ(r.stats.edge_removals[4], 1);
+  EXPECT_GT(r.stats.min_quality_after_deg, r.stats.min_quality_before_deg);
+  expect_valid(mesh);
+  EXPECT_NEAR(total_volume(mesh), volume, 1e-12);
+  EXPECT_EQ(std::count(mesh.tet_region.begin(), mesh.tet_region.end(), 1), 4);
+}
+
 TEST(Improve, SameResultForAnyThreadCount) {
   const TetMesh start = kuhn_box(6, 5, 5, 0.45, 21);
   TetMesh one = start, two = start;
