@@ -104,6 +104,11 @@ struct ImproveParams {
   double active_window_deg = 0.5;    // smoothing: tets within this of the worst steer the step
   double feature_tolerance = 0.2;    // surface-edge midpoint distance allowed, times edge length
   double pending_floor_deg = 26.0;   // placement keeps the star above min(its quality, this)
+  // After the rounds, up to last_rounds more rounds (placement, smoothing, flips without
+  // vertex insertion) place the vertices still pending down to this floor (>= pending_floor_deg:
+  // none; tetpress uses them for several regions, see MeshOptions).
+  double last_pending_floor_deg = 26.0;
+  int last_rounds = 8;
   double min_improvement_deg = 1e-4; // a flip or a move must raise the local minimum this much
 };
 

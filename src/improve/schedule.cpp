@@ -119,7 +119,7 @@ std::vector<std::vector<int32_t>> Schedule::colour(const std::vector<int32_t>& v
   return batches;
 }
 
-int64_t Schedule::place_pending_vertices() {
+int64_t Schedule::place_pending_vertices(double floor_deg) {
   if (!target_) return 0;
   std::vector<int32_t> waiting;
   for (std::size_t v = 0; v < pending_.size(); ++v)
@@ -136,7 +136,7 @@ int64_t Schedule::place_pending_vertices() {
         const auto i = at(batch[b]);
         const int32_t v = waiting[i];
         outcome[i] = static_cast<uint8_t>(
-            place_pending(world, v, roles_[at(v)], stars[i], smoothing_, params_.pending_floor_deg, 6, scratch));
+            place_pending(world, v, roles_[at(v)], stars[i], smoothing_, floor_deg, 6, scratch));
       }
     });
   int64_t changes = 0;
@@ -301,7 +301,7 @@ int64_t Schedule::flip_worklist() {
       ++flips;
       continue;
     }
-    if (params_.insertion && q0 < params_.insertion_below_deg && try_insertion(t)) ++flips;
+    if (params_.insertion && !late_rounds_ && q0 < params_.insertion_below_deg && try_insertion(t)) ++flips;
   }
   ++clock_;
   return flips;
@@ -437,7 +437,7 @@ int Schedule::run() {
     ImproveRound round;
     {
       const Stopwatch watch(stats_.placement_seconds);
-      round.placed = place_pending_vertices();
+      round.placed = place_pending_vertices(params_.pending_floor_deg);
     }
     rebuild_worklist(touched_);
     const auto smooth = [&] {
@@ -472,6 +472,36 @@ int Schedule::run() {
     if (stalled >= params_.stall_rounds) {
       ++rounds;
       break;
+    }
+  }
+  // The vertices still short of their target go as far as the last floor allows, in a few
+  // rounds of their own (placement, smoothing, flips).
+  if (params_.last_pending_floor_deg < params_.pending_floor_deg) {
+    late_rounds_ = true;  // no vertex insertion: too dear for the tets placement makes
+    for (int last = 0; last < params_.last_rounds; ++last) {
+      touched_.clear();
+      ImproveRound round;
+      {
+        const Stopwatch watch(stats_.placement_seconds);
+        round.placed = place_pending_vertices(params_.last_pending_floor_deg);
+      }
+      if (round.placed == 0) break;
+      rebuild_worklist(touched_);
+      if (params_.smoothing) {
+        const Stopwatch watch(stats_.smoothing_seconds);
+        round.smoothing_moves = smooth_worklist();
+        rebuild_worklist(touched_);
+      }
+      if (params_.flips) {
+        const Stopwatch watch(stats_.flip_seconds);
+        round.flips = flip_worklist();
+        rebuild_worklist(touched_);
+      }
+      round.worklist = static_cast<int64_t>(worklist_.size());
+      round.min_quality = params_.target_quality_deg;
+      for (const int32_t t : worklist_) round.min_quality = std::min(round.min_quality, quality_[at(t)]);
+      stats_.history.push_back(round);
+      ++rounds;
     }
   }
   return rounds;

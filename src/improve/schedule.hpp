@@ -30,7 +30,7 @@ class Schedule {
 
  private:
   // Each returns how many changes it made.
-  int64_t place_pending_vertices();
+  int64_t place_pending_vertices(double floor_deg);
   int64_t smooth_worklist();
   int64_t flip_worklist();
   // Splits an edge of t where that, with the new vertex and its neighbours smoothed, raises the
@@ -64,6 +64,7 @@ class Schedule {
   std::size_t input_vertices_ = 0;
   std::vector<int32_t> parent_;
   const ImproveParams& params_;
+  bool late_rounds_ = false;  // in the rounds of last_pending_floor_deg
   ImproveStats& stats_;
   SmoothingParams smoothing_;
   QualityWeights weights_;

@@ -503,7 +503,10 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
                                                              x[static_cast<std::size_t>(t[2])]))};
     };
     if (targets) constraints.target = [&](int32_t v, const Vec3& p) { return targets->constraint(v, p); };
-    const ImproveResult improved = improve_mesh(result.mesh, constraints, options.improve);
+    ImproveParams params = options.improve;
+    if (stats.multi_region)
+      params.last_pending_floor_deg = std::min(params.last_pending_floor_deg, options.multi_region_last_pending_floor_deg);
+    const ImproveResult improved = improve_mesh(result.mesh, constraints, params);
     if (improved.stats.invalid_after > 0)
       throw MeshingFailed(fmt::format("the improvement stage left {} tets that are not positively oriented",
                                       improved.stats.invalid_after));

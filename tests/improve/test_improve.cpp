@@ -237,5 +237,24 @@ TEST(ImproveModel, CompressedSpot) {
   EXPECT_LT(worst, 1e-9 * bounding_box(model).diagonal());
 }
 
+// The last rounds place halted vertices the rounds before could not, never below their floor
+// (several regions: boxes_sphere at level 12, where the sphere came out 2.2% short without).
+TEST(ImproveModel, LastRoundsPlaceMoreDownToTheirFloor) {
+  BoundaryModel model = read_boundary_model({std::string(TETPRESS_DATA_DIR) + "/multi/boxes_sphere/multi.json"});
+  check_model(model);
+  MeshOptions options;
+  options.max_level = 12;
+  options.multi_region_last_pending_floor_deg = options.improve.pending_floor_deg;  // none
+  const PipelineResult without = run_pipeline(model, options);
+  options.multi_region_last_pending_floor_deg = 21.0;
+  const PipelineResult late = run_pipeline(model, options);
+  ASSERT_TRUE(without.stats.improved && late.stats.improved);
+  EXPECT_GT(late.stats.improve.pending_placed, 2 * without.stats.improve.pending_placed);
+  EXPECT_GT(late.stats.improve.rounds, without.stats.improve.rounds);
+  EXPECT_GE(late.stats.improve.min_quality_after_deg, std::min(21.0, without.stats.improve.min_quality_after_deg) - 1e-9);
+  const QualitySummary q = summarize_quality(late.mesh);
+  EXPECT_EQ(q.n_inverted + q.n_zero_volume + q.n_nonpositive, 0);
+}
+
 }  // namespace
 }  // namespace tetpress
