@@ -78,6 +78,11 @@ struct ImproveConstraints {
   // placed there when its star allows and then takes its role (empty: none).
   std::vector<uint8_t> pending;
   ConstraintFn target;  // needed when any role is surface or curve, or any vertex pending
+  // Per label: the volume its tets should enclose (empty, or 0 for a label: unknown). The
+  // last rounds (ImproveParams::last_pending_floor_deg) run only for the pending vertices of
+  // labels whose volume is then off by more than ImproveParams::volume_tolerance (every
+  // pending vertex when this is empty).
+  std::vector<double> label_volume;
 };
 
 struct ImproveParams {
@@ -109,6 +114,7 @@ struct ImproveParams {
   // none; tetpress uses them for several regions, see MeshOptions).
   double last_pending_floor_deg = 26.0;
   int last_rounds = 8;
+  double volume_tolerance = 0.005;  // relative, see ImproveConstraints::label_volume
   double min_improvement_deg = 1e-4; // a flip or a move must raise the local minimum this much
 };
 

@@ -33,8 +33,9 @@ struct MeshOptions {
   CompressParams compress;
   bool finish = true;  // run the improvement stage (PipelineStage::finish; --no-finish turns it off)
   ImproveParams improve;
-  // With several regions the vertices still short of their target after the improvement
-  // rounds are placed down to this floor (ImproveParams::last_pending_floor_deg; the floors
+  // With several regions, where a region's volume is off by more than
+  // improve.volume_tolerance after the improvement rounds, its vertices still short of their
+  // target are placed down to this floor (ImproveParams::last_pending_floor_deg; the floors
   // there are 20 / 140 degrees): boxes_sphere -l 12 kept its sphere 2.2% short of its volume
   // without these rounds, 1.0% with them down to 22 degrees, 0.9% down to 21.
   double multi_region_last_pending_floor_deg = 21.0;

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
+#include <cmath>
 #include <limits>
 
 #include <tbb/blocked_range.h>
@@ -44,6 +44,7 @@ Schedule::Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const I
       params_(params),
       stats_(stats) {
   input_vertices_ = positions_.size();
+  label_volume_ = constraints.label_volume;
   // A free vertex on the hull or on a face between two labels would move that surface: it
   // stays where it is.
   {
@@ -119,11 +120,41 @@ std::vector<std::vector<int32_t>> Schedule::colour(const std::vector<int32_t>& v
   return batches;
 }
 
-int64_t Schedule::place_pending_vertices(double floor_deg) {
+std::vector<uint8_t> Schedule::late_placement_vertices() const {
+  std::vector<uint8_t> eligible;
+  if (label_volume_.empty()) {
+    eligible.assign(pending_.size(), 0);
+    for (std::size_t v = 0; v < pending_.size(); ++v) eligible[v] = pending_[v];
+    return eligible;
+  }
+  std::vector<double> volume(label_volume_.size(), 0.0);
+  for (std::size_t t = 0; t < topology_.slot_count(); ++t) {
+    if (!topology_.alive(static_cast<int32_t>(t))) continue;
+    const auto label = static_cast<std::size_t>(topology_.label(static_cast<int32_t>(t)));
+    if (label >= volume.size()) continue;
+    const Tet& k = topology_.tet(static_cast<int32_t>(t));
+    volume[label] += signed_volume6(positions_[at(k[0])], positions_[at(k[1])], positions_[at(k[2])], positions_[at(k[3])]) / 6.0;
+  }
+  std::vector<uint8_t> off(volume.size(), 0);
+  bool any = false;
+  for (std::size_t l = 0; l < volume.size(); ++l)
+    if (label_volume_[l] > 0.0 && std::abs(volume[l] / label_volume_[l] - 1.0) > params_.volume_tolerance) off[l] = 1, any = true;
+  if (!any) return eligible;
+  eligible.assign(pending_.size(), 0);
+  for (std::size_t t = 0; t < topology_.slot_count(); ++t) {
+    if (!topology_.alive(static_cast<int32_t>(t))) continue;
+    const auto label = static_cast<std::size_t>(topology_.label(static_cast<int32_t>(t)));
+    if (label >= off.size() || off[label] == 0) continue;
+    for (const int32_t v : topology_.tet(static_cast<int32_t>(t))) eligible[at(v)] = pending_[at(v)];
+  }
+  return eligible;
+}
+
+int64_t Schedule::place_pending_vertices(double floor_deg, const std::vector<uint8_t>* eligible) {
   if (!target_) return 0;
   std::vector<int32_t> waiting;
   for (std::size_t v = 0; v < pending_.size(); ++v)
-    if (pending_[v] != 0) waiting.push_back(static_cast<int32_t>(v));
+    if (pending_[v] != 0 && (eligible == nullptr || (*eligible)[v] != 0)) waiting.push_back(static_cast<int32_t>(v));
   if (waiting.empty()) return 0;
   std::vector<std::vector<int32_t>> stars;
   const auto batches = colour(waiting, stars);
@@ -474,16 +505,19 @@ int Schedule::run() {
       break;
     }
   }
-  // The vertices still short of their target go as far as the last floor allows, in a few
-  // rounds of their own (placement, smoothing, flips).
-  if (params_.last_pending_floor_deg < params_.pending_floor_deg) {
+  // The vertices still short of their target in a region whose volume is off go as far as
+  // the last floor allows, in a few rounds of their own (placement, smoothing, flips).
+  const std::vector<uint8_t> eligible =
+      params_.last_pending_floor_deg < params_.pending_floor_deg && params_.last_rounds > 0 ? late_placement_vertices()
+                                                                                           : std::vector<uint8_t>{};
+  if (!eligible.empty()) {
     late_rounds_ = true;  // no vertex insertion: too dear for the tets placement makes
     for (int last = 0; last < params_.last_rounds; ++last) {
       touched_.clear();
       ImproveRound round;
       {
         const Stopwatch watch(stats_.placement_seconds);
-        round.placed = place_pending_vertices(params_.last_pending_floor_deg);
+        round.placed = place_pending_vertices(params_.last_pending_floor_deg, &eligible);
       }
       if (round.placed == 0) break;
       rebuild_worklist(touched_);

@@ -30,7 +30,11 @@ class Schedule {
 
  private:
   // Each returns how many changes it made.
-  int64_t place_pending_vertices(double floor_deg);
+  // Places the pending vertices (those with eligible[v] != 0 when eligible is given).
+  int64_t place_pending_vertices(double floor_deg, const std::vector<uint8_t>* eligible = nullptr);
+  // The pending vertices of the labels whose volume is off by more than the tolerance (all
+  // of them without label volumes); empty when none.
+  std::vector<uint8_t> late_placement_vertices() const;
   int64_t smooth_worklist();
   int64_t flip_worklist();
   // Splits an edge of t where that, with the new vertex and its neighbours smoothed, raises the
@@ -65,6 +69,7 @@ class Schedule {
   std::vector<int32_t> parent_;
   const ImproveParams& params_;
   bool late_rounds_ = false;  // in the rounds of last_pending_floor_deg
+  std::vector<double> label_volume_;
   ImproveStats& stats_;
   SmoothingParams smoothing_;
   QualityWeights weights_;

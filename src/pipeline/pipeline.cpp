@@ -259,6 +259,27 @@ class RegionTargets {
   std::vector<RegionMask> pairs_;  // the region pairs of the input triangles, sorted
 };
 
+// Per region id (< 64): the volume its input triangles enclose (their normals point out of
+// `from` and into `to`); 0 for the exterior and for ids without triangles.
+std::vector<double> region_volumes(const BoundaryModel& model) {
+  Box3 box;
+  for (const Vec3& p : model.vertices) box.extend(p);
+  const Vec3 origin = 0.5 * (box.min + box.max);
+  std::vector<double> volume;
+  for (std::size_t t = 0; t < model.triangles.size(); ++t) {
+    const Triangle& k = model.triangles[t];
+    const double v = signed_volume6(origin, model.vertices[static_cast<std::size_t>(k[0])], model.vertices[static_cast<std::size_t>(k[1])],
+                                    model.vertices[static_cast<std::size_t>(k[2])]) / 6.0;
+    const RegionPair& pair = model.triangle_regions[t];
+    for (const auto& [region, sign] : {std::pair{pair.from, 1.0}, std::pair{pair.to, -1.0}}) {
+      if (region <= 0 || region >= 64) continue;
+      if (static_cast<std::size_t>(region) >= volume.size()) volume.resize(static_cast<std::size_t>(region) + 1, 0.0);
+      volume[static_cast<std::size_t>(region)] += sign * v;
+    }
+  }
+  return volume;
+}
+
 // 1 for every vertex of a face that belongs to one tet only.
 std::vector<uint8_t> hull_vertices(const TetMesh& mesh) {
   std::vector<std::array<int32_t, 3>> faces(mesh.tets.size() * 4);
@@ -504,8 +525,10 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
     };
     if (targets) constraints.target = [&](int32_t v, const Vec3& p) { return targets->constraint(v, p); };
     ImproveParams params = options.improve;
-    if (stats.multi_region)
+    if (stats.multi_region) {
       params.last_pending_floor_deg = std::min(params.last_pending_floor_deg, options.multi_region_last_pending_floor_deg);
+      constraints.label_volume = region_volumes(model);
+    }
     const ImproveResult improved = improve_mesh(result.mesh, constraints, params);
     if (improved.stats.invalid_after > 0)
       throw MeshingFailed(fmt::format("the improvement stage left {} tets that are not positively oriented",

@@ -254,6 +254,11 @@ TEST(ImproveModel, LastRoundsPlaceMoreDownToTheirFloor) {
   EXPECT_GE(late.stats.improve.min_quality_after_deg, std::min(21.0, without.stats.improve.min_quality_after_deg) - 1e-9);
   const QualitySummary q = summarize_quality(late.mesh);
   EXPECT_EQ(q.n_inverted + q.n_zero_volume + q.n_nonpositive, 0);
+  // Only for regions whose volume is off by more than the tolerance.
+  options.improve.volume_tolerance = 1.0;
+  const PipelineResult tolerant = run_pipeline(model, options);
+  EXPECT_EQ(tolerant.stats.improve.rounds, without.stats.improve.rounds);
+  EXPECT_EQ(tolerant.stats.improve.pending_placed, without.stats.improve.pending_placed);
 }
 
 }  // namespace
