@@ -138,7 +138,10 @@ std::vector<uint8_t> Schedule::late_placement_vertices() const {
   std::vector<uint8_t> off(volume.size(), 0);
   bool any = false;
   for (std::size_t l = 0; l < volume.size(); ++l)
-    if (label_volume_[l] > 0.0 && std::abs(volume[l] / label_volume_[l] - 1.0) > params_.volume_tolerance) off[l] = 1, any = true;
+    if (label_volume_[l] > 0.0 && std::abs(volume[l] / label_volume_[l] - 1.0) > params_.volume_tolerance) {
+      off[l] = 1;
+      any = true;
+    }
   if (!any) return eligible;
   eligible.assign(pending_.size(), 0);
   for (std::size_t t = 0; t < topology_.slot_count(); ++t) {
@@ -154,7 +157,8 @@ int64_t Schedule::place_pending_vertices(double floor_deg, const std::vector<uin
   if (!target_) return 0;
   std::vector<int32_t> waiting;
   for (std::size_t v = 0; v < pending_.size(); ++v)
-    if (pending_[v] != 0 && (eligible == nullptr || (*eligible)[v] != 0)) waiting.push_back(static_cast<int32_t>(v));
+    if (pending_[v] != 0 && (eligible == nullptr || (v < eligible->size() && (*eligible)[v] != 0)))
+      waiting.push_back(static_cast<int32_t>(v));
   if (waiting.empty()) return 0;
   std::vector<std::vector<int32_t>> stars;
   const auto batches = colour(waiting, stars);
