@@ -60,6 +60,10 @@ MeshFigures measure(const TetMesh& mesh, const ImproveParams& params) {
 
 void check_inputs(const TetMesh& mesh, const ImproveConstraints& c, const ImproveParams& p) {
   const std::size_t n = mesh.vertices.size();
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    for (const int32_t v : mesh.tets[t])
+      if (v < 0 || static_cast<std::size_t>(v) >= n)
+        throw InvalidInput(fmt::format("improve: tet {} has vertex index {} (the mesh has {} vertices)", t, v, n));
   if (!c.role.empty() && c.role.size() != n)
     throw InvalidInput(fmt::format("improve: {} vertex roles for {} vertices", c.role.size(), n));
   if (!c.pending.empty() && c.pending.size() != n)

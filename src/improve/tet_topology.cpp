@@ -289,7 +289,7 @@ std::vector<int32_t> TetTopology::replace(std::span<const int32_t> removed, std:
   // Every vertex of the cavity keeps a tet (a vertex with none would be lost), except a vertex
   // that the new tets leave out on purpose: the caller removes it (remove_last_vertex).
   for (const int32_t v : old_vertices)
-    if (const int32_t t = vertex_tet_[static_cast<std::size_t>(v)]; !alive(t) || corner_of(tet(t), v) < 0) {
+    if (const int32_t t = vertex_tet_[static_cast<std::size_t>(v)]; t == kNoTet || !alive(t) || corner_of(tet(t), v) < 0) {
       if (static_cast<std::size_t>(v) + 1 != vertex_tet_.size())
         throw std::logic_error("improve: a flip removed every tet of a vertex");
       vertex_tet_[static_cast<std::size_t>(v)] = kNoTet;
