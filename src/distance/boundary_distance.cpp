@@ -533,15 +533,23 @@ NearestResult BoundaryDistance::closest(const Vec3& p) const {
   return out;
 }
 
+namespace {
+// The index of the unordered region pair {a, b} in `pairs` (sorted), -1 when no triangle has it.
+int32_t pair_index(const std::vector<std::pair<int32_t, int32_t>>& pairs, int32_t a, int32_t b) {
+  const std::pair<int32_t, int32_t> key{std::min(a, b), std::max(a, b)};
+  const auto it = std::lower_bound(pairs.begin(), pairs.end(), key);
+  return it == pairs.end() || *it != key ? -1 : static_cast<int32_t>(it - pairs.begin());
+}
+}  // namespace
+
 NearestResult BoundaryDistance::closest_between(const Vec3& p, int32_t a, int32_t b) const {
   const Impl& m = *impl_;
   NearestResult out;
   out.distance = inf;
   out.region = -1;
-  const std::pair<int32_t, int32_t> key{std::min(a, b), std::max(a, b)};
-  const auto it = std::lower_bound(m.pairs.begin(), m.pairs.end(), key);
-  if (it == m.pairs.end() || *it != key) return out;
-  const Candidate c = m.search(p, static_cast<int32_t>(it - m.pairs.begin()));
+  const int32_t pair = pair_index(m.pairs, a, b);
+  if (pair < 0) return out;
+  const Candidate c = m.search(p, pair);
   if (c.triangle < 0) return out;
   out.distance = std::sqrt(c.d2);
   out.closest = c.r.closest;
@@ -555,10 +563,8 @@ NearestResult BoundaryDistance::nearest_between(const Vec3& p, int32_t a, int32_
   NearestResult out;
   out.distance = inf;
   out.region = -1;
-  const std::pair<int32_t, int32_t> key{std::min(a, b), std::max(a, b)};
-  const auto it = std::lower_bound(m.pairs.begin(), m.pairs.end(), key);
-  if (it == m.pairs.end() || *it != key) return out;
-  const auto pair = static_cast<int32_t>(it - m.pairs.begin());
+  const int32_t pair = pair_index(m.pairs, a, b);
+  if (pair < 0) return out;
   const Candidate c = m.search(p, pair);
   if (c.triangle < 0) return out;
   out.distance = std::sqrt(c.d2);

@@ -94,8 +94,8 @@ inline double total_volume(const TetMesh& mesh) {
   return v;
 }
 
-// Sorted hull faces (faces of one tet) with the label of their tet.
-inline std::map<std::array<int32_t, 3>, int32_t> hull_faces(const TetMesh& mesh) {
+// Every face (sorted vertex triple) with the labels of its tets (1 when the mesh has none).
+inline std::map<std::array<int32_t, 3>, std::vector<int32_t>> labelled_faces(const TetMesh& mesh) {
   std::map<std::array<int32_t, 3>, std::vector<int32_t>> seen;
   for (std::size_t t = 0; t < mesh.tets.size(); ++t)
     for (int i = 0; i < 4; ++i) {
@@ -106,6 +106,12 @@ inline std::map<std::array<int32_t, 3>, int32_t> hull_faces(const TetMesh& mesh)
       std::sort(f.begin(), f.end());
       seen[f].push_back(mesh.tet_region.empty() ? 1 : mesh.tet_region[t]);
     }
+  return seen;
+}
+
+// Sorted hull faces (faces of one tet) with the label of their tet.
+inline std::map<std::array<int32_t, 3>, int32_t> hull_faces(const TetMesh& mesh) {
+  const auto seen = labelled_faces(mesh);
   std::map<std::array<int32_t, 3>, int32_t> hull;
   for (const auto& [f, labels] : seen) {
     EXPECT_LE(labels.size(), 2u) << "a face is shared by more than two tets";
@@ -116,16 +122,7 @@ inline std::map<std::array<int32_t, 3>, int32_t> hull_faces(const TetMesh& mesh)
 
 // Faces between two tets of different labels, sorted, each with its label pair (low, high).
 inline std::map<std::array<int32_t, 3>, std::pair<int32_t, int32_t>> interface_faces(const TetMesh& mesh) {
-  std::map<std::array<int32_t, 3>, std::vector<int32_t>> seen;
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
-    for (int i = 0; i < 4; ++i) {
-      std::array<int32_t, 3> f{};
-      int m = 0;
-      for (int k = 0; k < 4; ++k)
-        if (k != i) f[static_cast<std::size_t>(m++)] = mesh.tets[t][static_cast<std::size_t>(k)];
-      std::sort(f.begin(), f.end());
-      seen[f].push_back(mesh.tet_region[t]);
-    }
+  const auto seen = labelled_faces(mesh);
   std::map<std::array<int32_t, 3>, std::pair<int32_t, int32_t>> out;
   for (const auto& [f, labels] : seen)
     if (labels.size() == 2 && labels[0] != labels[1])
