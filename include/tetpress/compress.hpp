@@ -53,8 +53,10 @@
 // when the path travelled since its last query could have reached the surface (within the
 // tolerance); results are identical to querying every step.
 //
-// Cost per step: O(edges + tets), parallel with oneTBB, per-spring results gathered per
-// vertex over CSR incidences in a fixed order: deterministic for any thread count.
+// Cost per step: O(edges + tets), parallel with oneTBB: altitude springs per tet (results
+// stored per corner), edge springs evaluated at each endpoint (the same bits at both), both
+// gathered per vertex over CSR incidences in a fixed order: deterministic for any thread
+// count. Memory: about 160 bytes per tet and 8 per edge beside the topology.
 
 #include <array>
 #include <cstdint>

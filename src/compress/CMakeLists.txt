@@ -1,4 +1,4 @@
 # Mass-spring compression of the d-mesh onto the boundary.
-tetpress_stage(compress SOURCES compress.cpp springs.cpp topology.cpp DEPS tetpress_core TBB::tbb fmt::fmt)
+tetpress_stage(compress SOURCES altitude_kernel.cpp compress.cpp springs.cpp topology.cpp DEPS tetpress_core TBB::tbb fmt::fmt)
 # errno is never read: lets sqrt vectorize (results unchanged).
 target_compile_options(tetpress_compress PRIVATE -fno-math-errno)

@@ -2,6 +2,7 @@
 // arrival, strain-limit halting as a Jacobi fixed point), parallel and deterministic.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#include "compress/altitude_kernel.hpp"
 #include "compress/springs.hpp"
 #include "compress/topology.hpp"
 #include "tetpress/compress.hpp"
@@ -40,143 +42,6 @@ double parallel_min(std::size_t count, Fn&& fn) {
       [](double a, double b) { return std::min(a, b); });
 }
 
-// The altitude-spring force on one tet corner and the tet's current smallest height, stored
-// at the corner's slot of the vertex->tets CSR so that the per-vertex gather reads memory in
-// order.
-struct CornerForce {
-  Vec3 f;
-  double minh = 0.0;
-};
-
-constexpr std::size_t kLanes = 2;  // the loads below fill exactly two lanes
-// kLanes doubles, element-wise arithmetic (GCC/Clang vector extension; IEEE per lane).
-typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
-
-// std::max and std::min per lane.
-inline Lanes lane_max(Lanes a, Lanes b) {
-  return a < b ? b : a;
-}
-inline Lanes lane_min(Lanes a, Lanes b) {
-  return b < a ? b : a;
-}
-
-// Altitude springs (4 per tet, reaction on the face), smallest current height and the min
-// height ratio of tets [t0, t1), kLanes tets at a time in vector registers. The arithmetic is that of
-// tet_geometry + altitude_forces and of the height loops, operation by operation in the same order, so the
-// results are bitwise the same; the min over k of vol6 / d_k is taken as vol6 / max d_k (vol6 > 0) or vol6 /
-// min d_k (vol6 <= 0), exact since a correctly rounded division is monotone in its denominator.
-double altitude_range(std::size_t t0, std::size_t t1, const std::vector<Tet>& tets,
-                      const std::vector<Vec3>& x, const std::vector<std::array<double, 4>>& h0, double ks,
-                      const std::vector<int32_t>& corner_slot, std::vector<CornerForce>& corner) {
-  double rmin = 1.0e300;
-  for (std::size_t b = t0; b < t1; b += kLanes) {
-    const std::size_t lanes = std::min(kLanes, t1 - b);
-    const std::size_t ta = b, tb = b + (lanes > 1 ? 1 : 0);  // a lone last tet is repeated
-    Lanes px[4], py[4], pz[4], hh[4];
-    for (std::size_t c = 0; c < 4; ++c) {
-      const Vec3& pa = x[static_cast<std::size_t>(tets[ta][c])];
-      const Vec3& pb = x[static_cast<std::size_t>(tets[tb][c])];
-      px[c] = Lanes{pa.x, pb.x};
-      py[c] = Lanes{pa.y, pb.y};
-      pz[c] = Lanes{pa.z, pb.z};
-      hh[c] = Lanes{h0[ta][c], h0[tb][c]};
-    }
-    const Lanes e1x = px[1] - px[0], e1y = py[1] - py[0], e1z = pz[1] - pz[0];
-    const Lanes e2x = px[2] - px[0], e2y = py[2] - py[0], e2z = pz[2] - pz[0];
-    const Lanes e3x = px[3] - px[0], e3y = py[3] - py[0], e3z = pz[3] - pz[0];
-    Lanes nx[4], ny[4], nz[4];
-    nx[1] = e2y * e3z - e2z * e3y;
-    ny[1] = e2z * e3x - e2x * e3z;
-    nz[1] = e2x * e3y - e2y * e3x;
-    nx[2] = e3y * e1z - e3z * e1y;
-    ny[2] = e3z * e1x - e3x * e1z;
-    nz[2] = e3x * e1y - e3y * e1x;
-    nx[3] = e1y * e2z - e1z * e2y;
-    ny[3] = e1z * e2x - e1x * e2z;
-    nz[3] = e1x * e2y - e1y * e2x;
-    nx[0] = -((nx[1] + nx[2]) + nx[3]);
-    ny[0] = -((ny[1] + ny[2]) + ny[3]);
-    nz[0] = -((nz[1] + nz[2]) + nz[3]);
-    const Lanes vol6 = nx[1] * e1x + ny[1] * e1y + nz[1] * e1z;
-    Lanes q[4], sq[4], gx[4], gy[4], gz[4];
-    for (int k = 0; k < 4; ++k) {
-      q[k] = nx[k] * nx[k] + ny[k] * ny[k] + nz[k] * nz[k];
-      for (std::size_t l = 0; l < kLanes; ++l) sq[k][l] = std::sqrt(q[k][l]);
-      gx[k] = Lanes{};
-      gy[k] = gx[k];
-      gz[k] = gx[k];
-    }
-    for (int k = 0; k < 4; ++k) {
-      const Lanes h = vol6 / sq[k];
-      const Lanes magnitude = ks * (hh[k] * hh[k] / h - h);
-      const Lanes c = magnitude / sq[k];
-      const Lanes fkx = c * nx[k], fky = c * ny[k], fkz = c * nz[k];
-      for (int j = 0; j < 4; ++j) {
-        if (j == k) {
-          gx[j] = gx[j] + fkx;
-          gy[j] = gy[j] + fky;
-          gz[j] = gz[j] + fkz;
-        } else {
-          const Lanes w = (nx[j] * nx[k] + ny[j] * ny[k] + nz[j] * nz[k]) / q[k];
-          gx[j] = gx[j] + w * fkx;
-          gy[j] = gy[j] + w * fky;
-          gz[j] = gz[j] + w * fkz;
-        }
-      }
-    }
-    Lanes smax = sq[0], dmax = sq[0] * hh[0], dmin = dmax;
-    for (int k = 1; k < 4; ++k) {
-      const Lanes d = sq[k] * hh[k];
-      smax = lane_max(smax, sq[k]);
-      dmax = lane_max(dmax, d);
-      dmin = lane_min(dmin, d);
-    }
-    const Lanes minh = vol6 / smax;
-    const Lanes ratio = vol6 / (vol6 > 0.0 ? dmax : dmin);
-    for (std::size_t l = 0; l < lanes; ++l) {
-      for (std::size_t k = 0; k < 4; ++k) {
-        CornerForce& c = corner[static_cast<std::size_t>(corner_slot[(b + l) * 4 + k])];
-        c.f = Vec3{gx[k][l], gy[k][l], gz[k][l]};
-        c.minh = minh[l];
-      }
-      rmin = std::min(rmin, ratio[l]);
-    }
-  }
-  return rmin;
-}
-
-// Edge spring forces of edges [e0, e1), two at a time: edge_force's arithmetic per lane, in
-// the same order (bitwise the same), stored at both endpoints' vertex->edges slots.
-void edge_range(std::size_t e0, std::size_t e1, const std::vector<std::array<int32_t, 2>>& edges,
-                const std::vector<Vec3>& x, const std::vector<Vec3>& v, const std::vector<double>& rest,
-                double ks, double kd, const std::vector<int32_t>& edge_slot, std::vector<Vec3>& edge_f) {
-  for (std::size_t b = e0; b < e1; b += kLanes) {
-    const std::size_t lanes = std::min(kLanes, e1 - b);
-    const std::size_t ea = b, eb = b + (lanes > 1 ? 1 : 0);
-    const auto ia = static_cast<std::size_t>(edges[ea][0]), ja = static_cast<std::size_t>(edges[ea][1]);
-    const auto ib = static_cast<std::size_t>(edges[eb][0]), jb = static_cast<std::size_t>(edges[eb][1]);
-    const Lanes dx = Lanes{x[ia].x, x[ib].x} - Lanes{x[ja].x, x[jb].x};
-    const Lanes dy = Lanes{x[ia].y, x[ib].y} - Lanes{x[ja].y, x[jb].y};
-    const Lanes dz = Lanes{x[ia].z, x[ib].z} - Lanes{x[ja].z, x[jb].z};
-    const Lanes len2 = dx * dx + dy * dy + dz * dz;
-    const Lanes len = Lanes{std::sqrt(len2[0]), std::sqrt(len2[1])};
-    const Lanes ux = dx / len, uy = dy / len, uz = dz / len;
-    const Lanes wx = Lanes{v[ia].x, v[ib].x} - Lanes{v[ja].x, v[jb].x};
-    const Lanes wy = Lanes{v[ia].y, v[ib].y} - Lanes{v[ja].y, v[jb].y};
-    const Lanes wz = Lanes{v[ia].z, v[ib].z} - Lanes{v[ja].z, v[jb].z};
-    const Lanes tension = ks * (len - Lanes{rest[ea], rest[eb]}) + kd * (wx * ux + wy * uy + wz * uz);
-    const Lanes zero{};
-    const Lanes fx = len > 0.0 ? -tension * ux : zero;
-    const Lanes fy = len > 0.0 ? -tension * uy : zero;
-    const Lanes fz = len > 0.0 ? -tension * uz : zero;
-    for (std::size_t l = 0; l < lanes; ++l) {
-      const Vec3 f{fx[l], fy[l], fz[l]};
-      edge_f[static_cast<std::size_t>(edge_slot[2 * (b + l)])] = f;
-      edge_f[static_cast<std::size_t>(edge_slot[2 * (b + l) + 1])] = -f;
-    }
-  }
-}
-
 void check_params(const CompressParams& p) {
   auto fail = [](const char* what) { throw InvalidInput(std::string("compress: bad parameter: ") + what); };
   if (!(p.ks > 0.0)) fail("ks must be > 0");
@@ -195,6 +60,7 @@ void check_params(const CompressParams& p) {
   }
 }
 
+
 const std::vector<int32_t>* find_levels(const TetMesh& mesh) {
   for (const auto& [name, data] : mesh.int_cell_data) {
     if (name == "level") return &data;
@@ -202,29 +68,9 @@ const std::vector<int32_t>* find_levels(const TetMesh& mesh) {
   return nullptr;
 }
 
-// Per marked vertex (compact index).
-struct MarkedState {
-  std::vector<int32_t> vertex;      // the mesh vertex
-  std::vector<int8_t> side;         // +1 outside the model, -1 inside (at the current position)
-  std::vector<double> abs_dist;     // |signed distance| at the last query
-  std::vector<Vec3> closest;        // closest point at the last query
-  std::vector<double> travel;       // path length since the last query
-  std::vector<int32_t> halt_count;  // consecutive halted steps
-  std::vector<Vec3> dir;            // unit direction of this step
-  std::vector<uint8_t> no_normal;   // no boundary face / null normal: head for `closest`
-  std::vector<uint8_t> point_target;  // the last query said: head for `closest`
-  // This step's query at the trial position.
-  std::vector<uint8_t> queried;
-  std::vector<double> pending_dist;
-  std::vector<Vec3> pending_closest;
-};
-
-}  // namespace
-
-CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level,
-                                    const BoundaryQueryFn& boundary, const CompressParams& params,
-                                    const std::function<void(int, int, int)>& progress) {
-  check_params(params);
+// Every input the step loop relies on: sizes, indices, orientation, levels, labels.
+void check_input(const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level,
+                 const BoundaryQueryFn& boundary, const std::vector<int32_t>* levels) {
   const std::size_t n = mesh.vertices.size();
   const std::size_t nt = mesh.tets.size();
   if (marked.size() != n) {
@@ -232,7 +78,6 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
   }
   if (max_level < 0) throw InvalidInput("compress: max_level must be >= 0");
   if (!boundary) throw InvalidInput("compress: no boundary query");
-  const std::vector<int32_t>* levels = find_levels(mesh);
   if (levels && levels->size() != nt) {
     throw InvalidInput(fmt::format("compress: \"level\" has {} entries for {} tets", levels->size(), nt));
   }
@@ -259,7 +104,6 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
       }
     }
   }
-
   if (!mesh.tet_region.empty()) {
     if (mesh.tet_region.size() != nt)
       throw InvalidInput(fmt::format("compress: tet_region has {} entries for {} tets", mesh.tet_region.size(), nt));
@@ -267,399 +111,509 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
       if (mesh.tet_region[t] < 1)
         throw InvalidInput(fmt::format("compress: tet {} has label {} (labels start at 1)", t, mesh.tet_region[t]));
   }
-  const MeshTopology topo = build_topology(n, mesh.tets, mesh.tet_region);
-  const auto& tets = mesh.tets;
-  const auto& vt_csr = topo.vertex_tets;
-  const auto& ve_csr = topo.vertex_edges;
-  const auto& vb_csr = topo.vertex_boundary_faces;
-  const std::size_t ne = topo.edges.size();
+}
 
-  // Rest state: edge lengths, tet heights (all four; the springs' copy may drop one).
-  std::vector<Vec3> x = mesh.vertices;
-  std::vector<double> rest(ne);
+// Per marked vertex (compact index).
+struct MarkedState {
+  std::vector<int32_t> vertex;      // the mesh vertex
+  std::vector<int8_t> side;         // +1 outside the model, -1 inside (at the current position)
+  std::vector<double> abs_dist;     // |signed distance| at the last query
+  std::vector<Vec3> closest;        // closest point at the last query
+  std::vector<double> travel;       // path length since the last query
+  std::vector<int32_t> halt_count;  // consecutive halted steps
+  std::vector<Vec3> dir;            // unit direction of this step
+  std::vector<uint8_t> no_normal;   // no boundary face / null normal: head for `closest`
+  std::vector<uint8_t> point_target;  // the last query said: head for `closest`
+  // This step's query at the trial position.
+  std::vector<uint8_t> queried;
+  std::vector<double> pending_dist;
+  std::vector<Vec3> pending_closest;
+};
+
+// The particle system and its step loop; each step is a sequence of named passes.
+class Compression {
+ public:
+  Compression(const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level,
+              const std::vector<int32_t>* levels, const BoundaryQueryFn& boundary, const CompressParams& params);
+  CompressResult run(const std::function<void(int, int, int)>& progress);
+
+ private:
+  const Vec3& corner(const std::vector<Vec3>& pos, std::size_t t, int k) const {
+    return pos[static_cast<std::size_t>(tets_[t][static_cast<std::size_t>(k)])];
+  }
+  void rest_state();
+  void masses(int max_level, const std::vector<int32_t>* levels);
+  void init_marked(const std::vector<uint8_t>& marked);
+  bool all_done() const;
+  // The passes of one step, in order.
+  double altitude_springs();  // returns this state's min height ratio
+  void marked_directions();
+  void trial_positions();
+  void arrival_queries();
+  void step_rule();
+  void height_floor();
+  void commit();
+  CompressStepStats step_stats() const;
+  bool tet_is_bad(std::size_t t) const;  // at the trial positions
+  double height_ratio(const std::vector<Vec3>& pos, std::size_t t) const;
+  CompressResult summary(int steps, double min_ratio);
+
+  const std::vector<Tet>& tets_;
+  const BoundaryQueryFn& boundary_;
+  const CompressParams& params_;
+  const std::size_t n_, nt_;
+  const MeshTopology topo_;
+  // Rest state: edge lengths, tet heights (all four; the springs' copy may drop one, and is
+  // kept only when it does).
+  std::vector<double> rest_;
+  std::vector<std::array<double, 4>> h0_all_, h0_spring_;
+  std::vector<double> inv_mass_, ell_;
+  std::vector<uint8_t> fixed_;
+  MarkedState ms_;
+  std::vector<int32_t> slot_;  // per vertex: its marked index, -1 when not marked
+  // Positions and velocities; trial ones of this step.
+  std::vector<Vec3> x_, v_, xt_, vtr_;
+  // Per-step altitude spring results: the force on corner k of tet t at 4 t + k, and each
+  // tet's current smallest height. (Edge springs are evaluated where they are gathered.)
+  std::vector<Vec3> corner_f_;
+  std::vector<double> tet_minh_;
+  std::vector<double> step_limit2_;
+  std::vector<uint8_t> moving_, halted_, arriving_, bad_, newly_, arrived_;
+  std::vector<int32_t> tet_stamp_;
+  int32_t stamp_ = 0;  // one per fixed-point round (all reset before it would wrap)
+};
+
+Compression::Compression(const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level,
+                         const std::vector<int32_t>* levels, const BoundaryQueryFn& boundary,
+                         const CompressParams& params)
+    : tets_(mesh.tets),
+      boundary_(boundary),
+      params_(params),
+      n_(mesh.vertices.size()),
+      nt_(mesh.tets.size()),
+      topo_(build_topology(n_, mesh.tets, mesh.tet_region)),
+      x_(mesh.vertices) {
+  rest_state();
+  masses(max_level, levels);
+  init_marked(marked);
+  v_.assign(n_, Vec3{});
+  xt_.resize(n_);
+  vtr_.resize(n_);
+  corner_f_.resize(nt_ * 4);
+  tet_minh_.resize(nt_);
+  step_limit2_.assign(n_, 0.0);
+  moving_.assign(n_, 0);
+  halted_.assign(n_, 0);
+  arriving_.assign(n_, 0);
+  newly_.assign(n_, 0);
+  arrived_.assign(n_, 0);
+  bad_.assign(nt_, 0);
+  tet_stamp_.assign(nt_, -1);
+
+}
+
+void Compression::rest_state() {
+  const std::size_t ne = topo_.edges.size();
+  rest_.resize(ne);
   parallel_each(ne, [&](std::size_t e) {
-    rest[e] =
-        norm(x[static_cast<std::size_t>(topo.edges[e][0])] - x[static_cast<std::size_t>(topo.edges[e][1])]);
+    rest_[e] = norm(x_[static_cast<std::size_t>(topo_.edges[e][0])] - x_[static_cast<std::size_t>(topo_.edges[e][1])]);
   });
-  std::vector<std::array<double, 4>> h0_all(nt), h0_spring(nt);
-  auto corner = [&](const std::vector<Vec3>& pos, std::size_t t, int k) -> const Vec3& {
-    return pos[static_cast<std::size_t>(tets[t][static_cast<std::size_t>(k)])];
-  };
-  parallel_each(nt, [&](std::size_t t) {
-    const auto g = tet_geometry(corner(x, t, 0), corner(x, t, 1), corner(x, t, 2), corner(x, t, 3));
+  const bool drop_longest = params_.altitude_springs_per_tet == 3;
+  h0_all_.resize(nt_);
+  if (drop_longest || !params_.reaction_to_face) h0_spring_.resize(nt_);
+  parallel_each(nt_, [&](std::size_t t) {
+    const auto g = tet_geometry(corner(x_, t, 0), corner(x_, t, 1), corner(x_, t, 2), corner(x_, t, 3));
     int longest = 0;
     for (int k = 0; k < 4; ++k) {
-      h0_all[t][static_cast<std::size_t>(k)] = g.vol6 / norm(g.n[static_cast<std::size_t>(k)]);
-      if (h0_all[t][static_cast<std::size_t>(k)] > h0_all[t][static_cast<std::size_t>(longest)]) longest = k;
+      h0_all_[t][static_cast<std::size_t>(k)] = g.vol6 / norm(g.n[static_cast<std::size_t>(k)]);
+      if (h0_all_[t][static_cast<std::size_t>(k)] > h0_all_[t][static_cast<std::size_t>(longest)]) longest = k;
     }
-    h0_spring[t] = h0_all[t];
-    if (params.altitude_springs_per_tet == 3) h0_spring[t][static_cast<std::size_t>(longest)] = 0.0;
+    if (h0_spring_.empty()) return;
+    h0_spring_[t] = h0_all_[t];
+    if (drop_longest) h0_spring_[t][static_cast<std::size_t>(longest)] = 0.0;
   });
+}
 
-  // Masses and local edge lengths.
-  std::vector<double> inv_mass(n, 0.0), ell(n, 0.0);
-  std::vector<uint8_t> fixed(n, 0);
-  parallel_each(n, [&](std::size_t i) {
-    const int64_t deg = vt_csr.end(i) - vt_csr.begin(i);
+// Masses by level and the mean incident edge length of every vertex; a vertex in no tet is fixed.
+void Compression::masses(int max_level, const std::vector<int32_t>* levels) {
+  const auto& vt = topo_.vertex_tets;
+  const auto& ve = topo_.vertex_edges;
+  inv_mass_.assign(n_, 0.0);
+  ell_.assign(n_, 0.0);
+  fixed_.assign(n_, 0);
+  parallel_each(n_, [&](std::size_t i) {
+    const int64_t deg = vt.end(i) - vt.begin(i);
     if (deg == 0) {
-      fixed[i] = 1;
+      fixed_[i] = 1;
       return;
     }
     double mass = 0.0;
-    for (int64_t s = vt_csr.begin(i); s < vt_csr.end(i); ++s) {
-      const auto t = static_cast<std::size_t>(vt_csr.item[static_cast<std::size_t>(s)] / 4);
-      mass +=
-          levels ? (static_cast<double>((*levels)[t]) + 1.0) / (static_cast<double>(max_level) + 1.0) : 1.0;
+    for (int64_t s = vt.begin(i); s < vt.end(i); ++s) {
+      const auto t = static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)] / 4);
+      mass += levels ? (static_cast<double>((*levels)[t]) + 1.0) / (static_cast<double>(max_level) + 1.0) : 1.0;
     }
-    inv_mass[i] = static_cast<double>(deg) / mass;
+    inv_mass_[i] = static_cast<double>(deg) / mass;
     double len = 0.0;
-    for (int64_t s = ve_csr.begin(i); s < ve_csr.end(i); ++s) {
-      len += rest[static_cast<std::size_t>(ve_csr.item[static_cast<std::size_t>(s)] / 2)];
-    }
-    ell[i] = len / static_cast<double>(ve_csr.end(i) - ve_csr.begin(i));
+    for (int64_t s = ve.begin(i); s < ve.end(i); ++s) len += rest_[static_cast<std::size_t>(ve.item[static_cast<std::size_t>(s)] / 2)];
+    ell_[i] = len / static_cast<double>(ve.end(i) - ve.begin(i));
   });
+}
 
-  // Marked vertices.
-  MarkedState ms;
-  std::vector<int32_t> slot(n, -1);
-  for (std::size_t i = 0; i < n; ++i) {
+void Compression::init_marked(const std::vector<uint8_t>& marked) {
+  slot_.assign(n_, -1);
+  for (std::size_t i = 0; i < n_; ++i) {
     if (!marked[i]) continue;
-    if (fixed[i]) throw InvalidInput(fmt::format("compress: marked vertex {} is in no tet", i));
-    slot[i] = static_cast<int32_t>(ms.vertex.size());
-    ms.vertex.push_back(static_cast<int32_t>(i));
+    if (fixed_[i]) throw InvalidInput(fmt::format("compress: marked vertex {} is in no tet", i));
+    slot_[i] = static_cast<int32_t>(ms_.vertex.size());
+    ms_.vertex.push_back(static_cast<int32_t>(i));
   }
-  const std::size_t nm = ms.vertex.size();
-  ms.side.assign(nm, 1);
-  ms.abs_dist.assign(nm, 0.0);
-  ms.closest.assign(nm, Vec3{});
-  ms.travel.assign(nm, 0.0);
-  ms.halt_count.assign(nm, 0);
-  ms.dir.assign(nm, Vec3{});
-  ms.no_normal.assign(nm, 0);
-  ms.point_target.assign(nm, 0);
-  ms.queried.assign(nm, 0);
-  ms.pending_dist.assign(nm, 0.0);
-  ms.pending_closest.assign(nm, Vec3{});
+  const std::size_t nm = ms_.vertex.size();
+  ms_.side.assign(nm, 1);
+  ms_.abs_dist.assign(nm, 0.0);
+  ms_.closest.assign(nm, Vec3{});
+  ms_.travel.assign(nm, 0.0);
+  ms_.halt_count.assign(nm, 0);
+  ms_.dir.assign(nm, Vec3{});
+  ms_.no_normal.assign(nm, 0);
+  ms_.point_target.assign(nm, 0);
+  ms_.queried.assign(nm, 0);
+  ms_.pending_dist.assign(nm, 0.0);
+  ms_.pending_closest.assign(nm, Vec3{});
   parallel_each(nm, [&](std::size_t m) {
-    const auto i = static_cast<std::size_t>(ms.vertex[m]);
-    const BoundaryTarget b = boundary(static_cast<int32_t>(i), x[i]);
-    ms.side[m] = b.signed_distance > 0.0 ? 1 : -1;
-    ms.abs_dist[m] = std::abs(b.signed_distance);
-    ms.closest[m] = b.closest;
-    ms.point_target[m] = b.point_target ? 1 : 0;
+    const auto i = static_cast<std::size_t>(ms_.vertex[m]);
+    const BoundaryTarget b = boundary_(static_cast<int32_t>(i), x_[i]);
+    ms_.side[m] = b.signed_distance > 0.0 ? 1 : -1;
+    ms_.abs_dist[m] = std::abs(b.signed_distance);
+    ms_.closest[m] = b.closest;
+    ms_.point_target[m] = b.point_target ? 1 : 0;
   });
+}
 
-  const double ks = params.ks, kd = params.kd, dt = params.dt;
-  const double hfrac = params.min_height_fraction, sfrac = params.max_step_fraction;
-  const bool semi = params.integrator == CompressIntegrator::semi_implicit_euler;
-
-  const bool fast_altitude = params.altitude_springs_per_tet == 4 && params.reaction_to_face;
-  std::vector<Vec3> v(n, Vec3{}), xt(n), vtr(n);
-  // Per-step spring results at their CSR slots (gathered in order): edge forces at the
-  // vertex->edges slots (negated for the second endpoint: x + (-f) == x - f exactly), altitude
-  // forces and smallest heights at the vertex->tets slots.
-  std::vector<int32_t> corner_slot(nt * 4), edge_slot(ne * 2);
-  for (std::size_t s = 0; s < vt_csr.item.size(); ++s) {
-    corner_slot[static_cast<std::size_t>(vt_csr.item[s])] = static_cast<int32_t>(s);
+bool Compression::tet_is_bad(std::size_t t) const {
+  const auto g = tet_geometry(corner(xt_, t, 0), corner(xt_, t, 1), corner(xt_, t, 2), corner(xt_, t, 3));
+  if (!(g.vol6 > 0.0)) return true;
+  for (int k = 0; k < 4; ++k) {
+    const double floor_h = params_.min_height_fraction * h0_all_[t][static_cast<std::size_t>(k)];
+    if (g.vol6 * g.vol6 < floor_h * floor_h * squared_norm(g.n[static_cast<std::size_t>(k)])) return true;
   }
-  for (std::size_t s = 0; s < ve_csr.item.size(); ++s) {
-    edge_slot[static_cast<std::size_t>(ve_csr.item[s])] = static_cast<int32_t>(s);
-  }
-  std::vector<Vec3> edge_f(ve_csr.item.size());
-  std::vector<CornerForce> corner_f(vt_csr.item.size());
-  std::vector<double> step_limit2(n, 0.0);
-  std::vector<uint8_t> moving(n, 0), halted(n, 0), arriving(n, 0), bad(nt, 0), newly(n, 0);
-  std::vector<int64_t> tet_stamp(nt, -1);
-  int64_t stamp = 0;  // one per fixed-point round, never reused
-  std::vector<uint8_t> arrived(n, 0);
+  return false;
+}
 
-  auto tet_is_bad = [&](std::size_t t) {
-    const auto g = tet_geometry(corner(xt, t, 0), corner(xt, t, 1), corner(xt, t, 2), corner(xt, t, 3));
-    if (!(g.vol6 > 0.0)) return true;
+double Compression::height_ratio(const std::vector<Vec3>& pos, std::size_t t) const {
+  const auto g = tet_geometry(corner(pos, t, 0), corner(pos, t, 1), corner(pos, t, 2), corner(pos, t, 3));
+  double r = 1.0e300;
+  for (int k = 0; k < 4; ++k)
+    r = std::min(r, g.vol6 / (norm(g.n[static_cast<std::size_t>(k)]) * h0_all_[t][static_cast<std::size_t>(k)]));
+  return r;
+}
+
+bool Compression::all_done() const {
+  for (std::size_t m = 0; m < ms_.vertex.size(); ++m)
+    if (!arrived_[static_cast<std::size_t>(ms_.vertex[m])] && ms_.halt_count[m] < params_.halt_patience) return false;
+  return true;
+}
+
+// 1-2. Altitude spring forces per tet corner and the current smallest height per tet. The
+// ratio height / initial height of this state is reduced on the way (min is exact in any
+// order, so this stays deterministic). Default springs: the vectorized kernel.
+double Compression::altitude_springs() {
+  const double ks = params_.ks;
+  if (h0_spring_.empty()) {
+    return tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, nt_, kGrain), 1.0e300,
+        [&](const auto& r, double m) {
+          return std::min(m, altitude_range(r.begin(), r.end(), tets_, x_, h0_all_, ks, corner_f_, tet_minh_));
+        },
+        [](double a, double b) { return std::min(a, b); });
+  }
+  return parallel_min(nt_, [&](std::size_t t) {
+    const auto g = tet_geometry(corner(x_, t, 0), corner(x_, t, 1), corner(x_, t, 2), corner(x_, t, 3));
+    const auto f = altitude_forces(g, h0_spring_[t], ks, params_.reaction_to_face);
+    double nmax = 0.0, r = 1.0e300;
     for (int k = 0; k < 4; ++k) {
-      const double floor_h = hfrac * h0_all[t][static_cast<std::size_t>(k)];
-      if (g.vol6 * g.vol6 < floor_h * floor_h * squared_norm(g.n[static_cast<std::size_t>(k)])) return true;
+      const double n2 = squared_norm(g.n[static_cast<std::size_t>(k)]);
+      nmax = std::max(nmax, n2);
+      r = std::min(r, g.vol6 / (std::sqrt(n2) * h0_all_[t][static_cast<std::size_t>(k)]));
     }
-    return false;
-  };
-  auto height_ratio = [&](const std::vector<Vec3>& pos, std::size_t t) {
-    const auto g = tet_geometry(corner(pos, t, 0), corner(pos, t, 1), corner(pos, t, 2), corner(pos, t, 3));
-    double r = 1.0e300;
-    for (int k = 0; k < 4; ++k) {
-      r = std::min(
-          r, g.vol6 / (norm(g.n[static_cast<std::size_t>(k)]) * h0_all[t][static_cast<std::size_t>(k)]));
-    }
+    tet_minh_[t] = g.vol6 / std::sqrt(nmax);
+    for (std::size_t k = 0; k < 4; ++k) corner_f_[t * 4 + k] = f[k];
     return r;
-  };
+  });
+}
 
+// 3. The direction of every marked vertex still on its way.
+void Compression::marked_directions() {
+  const auto& vb = topo_.vertex_boundary_faces;
+  parallel_each(ms_.vertex.size(), [&](std::size_t m) {
+    const auto i = static_cast<std::size_t>(ms_.vertex[m]);
+    if (arrived_[i]) return;
+    Vec3 sum{};
+    bool one_pair = true;  // a vertex on surfaces of several label pairs heads for `closest`
+    for (int64_t s = vb.begin(i); s < vb.end(i); ++s) {
+      const auto face = static_cast<std::size_t>(vb.item[static_cast<std::size_t>(s)]);
+      const auto& f = topo_.boundary_faces[face];
+      one_pair = one_pair && topo_.boundary_face_labels[face] ==
+                                 topo_.boundary_face_labels[static_cast<std::size_t>(vb.item[static_cast<std::size_t>(vb.begin(i))])];
+      sum += triangle_area_vector(x_[static_cast<std::size_t>(f[0])], x_[static_cast<std::size_t>(f[1])],
+                                  x_[static_cast<std::size_t>(f[2])]);
+    }
+    const double len = one_pair && !ms_.point_target[m] ? norm(sum) : 0.0;
+    if (len > 0.0) {
+      ms_.no_normal[m] = 0;
+      ms_.dir[m] = (ms_.side[m] > 0 ? -1.0 / len : 1.0 / len) * sum;
+    } else {
+      ms_.no_normal[m] = 1;
+      ms_.dir[m] = normalized(ms_.closest[m] - x_[i]);
+    }
+  });
+}
+
+// 4. Trial positions and velocities: the edge springs of each vertex (an edge's force is
+// computed from its first vertex, and negated for the second: x + (-f) == x - f exactly, so
+// both ends see the same bits) and the gathered altitude forces.
+void Compression::trial_positions() {
+  const double dt = params_.dt;
+  const bool semi = params_.integrator == CompressIntegrator::semi_implicit_euler;
+  const auto& vt = topo_.vertex_tets;
+  const auto& ve = topo_.vertex_edges;
+  parallel_each(n_, [&](std::size_t i) {
+    halted_[i] = 0;
+    arriving_[i] = 0;
+    newly_[i] = 0;
+    if (fixed_[i]) {
+      xt_[i] = x_[i];
+      vtr_[i] = Vec3{};
+      moving_[i] = 0;
+      return;
+    }
+    Vec3 force{};
+    for (int64_t s = ve.begin(i); s < ve.end(i); ++s) {
+      const int32_t item = ve.item[static_cast<std::size_t>(s)];
+      const auto e = static_cast<std::size_t>(item >> 1);
+      const auto a = static_cast<std::size_t>(topo_.edges[e][0]), b = static_cast<std::size_t>(topo_.edges[e][1]);
+      const Vec3 f = edge_force(x_[a], x_[b], v_[a], v_[b], rest_[e], params_.ks, params_.kd);
+      force += (item & 1) != 0 ? -f : f;
+    }
+    double minh = 1.0e300;
+    for (int64_t s = vt.begin(i); s < vt.end(i); ++s) {
+      const auto corner = static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)]);
+      force += corner_f_[corner];
+      minh = std::min(minh, tet_minh_[corner >> 2]);
+    }
+    const double limit = params_.max_step_fraction * minh;
+    step_limit2_[i] = limit * limit;
+    const int32_t m = slot_[i];
+    if (m >= 0) {
+      const Vec3& d = ms_.dir[static_cast<std::size_t>(m)];
+      const Vec3 w = v_[i] - dot(v_[i], d) * d;
+      const Vec3 w1 = w + (dt * inv_mass_[i]) * (force - dot(force, d) * d);
+      const double s = params_.speed * ell_[i] * dt;
+      xt_[i] = x_[i] + s * d + dt * (semi ? w1 : w);
+      vtr_[i] = (s / dt) * d + w1;
+    } else {
+      const Vec3 a = inv_mass_[i] * force;
+      if (semi) {
+        vtr_[i] = v_[i] + dt * a;
+        xt_[i] = x_[i] + dt * vtr_[i];
+      } else {
+        xt_[i] = x_[i] + dt * v_[i];
+        vtr_[i] = v_[i] + dt * a;
+      }
+    }
+    if (params_.clamp_steps) {
+      const double len = norm(xt_[i] - x_[i]);
+      if (len > kClamp * limit) {
+        const double c = kClamp * limit / len;
+        xt_[i] = x_[i] + c * (xt_[i] - x_[i]);
+        vtr_[i] *= c;
+      }
+    }
+    moving_[i] = xt_[i] == x_[i] ? 0 : 1;
+  });
+}
+
+// 5. Surface queries where the 1-Lipschitz bound allows an arrival; placement.
+void Compression::arrival_queries() {
+  parallel_each(ms_.vertex.size(), [&](std::size_t m) {
+    const auto i = static_cast<std::size_t>(ms_.vertex[m]);
+    ms_.queried[m] = 0;
+    if (arrived_[i]) return;
+    const double tol = params_.arrival_tolerance * ell_[i];
+    const double travel = ms_.travel[m] + norm(xt_[i] - x_[i]);
+    if (!ms_.no_normal[m] && ms_.abs_dist[m] - travel > tol) return;
+    const BoundaryTarget b = boundary_(static_cast<int32_t>(i), xt_[i]);
+    ms_.queried[m] = 1;
+    ms_.pending_dist[m] = b.signed_distance;
+    ms_.pending_closest[m] = b.closest;
+    ms_.point_target[m] = b.point_target ? 1 : 0;
+    // Heading straight for `closest`, a vertex that would reach it this step arrives.
+    const bool reaches = ms_.no_normal[m] && norm(ms_.closest[m] - x_[i]) <= params_.speed * ell_[i] * params_.dt + tol;
+    if (reaches || b.signed_distance * ms_.side[m] <= 0.0 || std::abs(b.signed_distance) <= tol) {
+      arriving_[i] = 1;
+      xt_[i] = b.closest;
+      moving_[i] = xt_[i] == x_[i] ? 0 : 1;
+    }
+  });
+}
+
+// 6. Step rule (not for a placement on the surface).
+void Compression::step_rule() {
+  parallel_each(n_, [&](std::size_t i) {
+    if (moving_[i] && !arriving_[i] && squared_norm(xt_[i] - x_[i]) > step_limit2_[i]) {
+      halted_[i] = 1;
+      xt_[i] = x_[i];
+    }
+  });
+}
+
+// 7. Height floor: Jacobi fixed point over the tets.
+void Compression::height_floor() {
+  const auto& vt = topo_.vertex_tets;
+  parallel_each(nt_, [&](std::size_t t) { bad_[t] = tet_is_bad(t) ? 1 : 0; });
+  parallel_each(n_, [&](std::size_t i) {
+    if (!moving_[i] || halted_[i]) return;
+    for (int64_t s = vt.begin(i); s < vt.end(i); ++s) {
+      if (bad_[static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)] >> 2)]) {
+        newly_[i] = 1;
+        return;
+      }
+    }
+  });
+  std::vector<int32_t> round_halted;
+  for (std::size_t i = 0; i < n_; ++i)
+    if (newly_[i]) round_halted.push_back(static_cast<int32_t>(i));
+  std::vector<int32_t> candidates, next;
+  while (!round_halted.empty()) {
+    for (int32_t i : round_halted) {
+      const auto u = static_cast<std::size_t>(i);
+      halted_[u] = 2;  // by the height floor
+      xt_[u] = x_[u];
+    }
+    candidates.clear();
+    for (int32_t i : round_halted) {
+      const auto u = static_cast<std::size_t>(i);
+      for (int64_t s = vt.begin(u); s < vt.end(u); ++s) {
+        const auto t = static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)] >> 2);
+        if (tet_stamp_[t] != stamp_) {
+          tet_stamp_[t] = stamp_;
+          candidates.push_back(static_cast<int32_t>(t));
+        }
+      }
+    }
+    if (++stamp_ == std::numeric_limits<int32_t>::max()) {
+      std::fill(tet_stamp_.begin(), tet_stamp_.end(), -1);
+      stamp_ = 0;
+    }
+    next.clear();
+    for (int32_t t : candidates) {
+      const auto u = static_cast<std::size_t>(t);
+      if (!tet_is_bad(u)) continue;
+      for (int32_t c : tets_[u]) {
+        const auto cu = static_cast<std::size_t>(c);
+        if (moving_[cu] && !halted_[cu]) next.push_back(c);
+      }
+    }
+    std::sort(next.begin(), next.end());
+    next.erase(std::unique(next.begin(), next.end()), next.end());
+    round_halted.swap(next);
+  }
+}
+
+// 8. Commit the trial state (halted vertices keep their position and lose their velocity).
+void Compression::commit() {
+  parallel_each(n_, [&](std::size_t i) {
+    if (fixed_[i]) return;
+    v_[i] = halted_[i] ? Vec3{} : vtr_[i];
+    const int32_t m = slot_[i];
+    if (m < 0) {
+      if (!halted_[i]) x_[i] = xt_[i];
+      return;
+    }
+    const auto mu = static_cast<std::size_t>(m);
+    if (halted_[i]) {
+      ++ms_.halt_count[mu];
+      return;
+    }
+    ms_.halt_count[mu] = 0;
+    if (ms_.queried[mu]) {
+      ms_.abs_dist[mu] = std::abs(ms_.pending_dist[mu]);
+      ms_.closest[mu] = ms_.pending_closest[mu];
+      ms_.travel[mu] = 0.0;
+    } else {
+      ms_.travel[mu] += norm(xt_[i] - x_[i]);
+    }
+    x_[i] = xt_[i];
+    if (arriving_[i]) {
+      fixed_[i] = 1;
+      arrived_[i] = 1;
+      v_[i] = Vec3{};
+    }
+  });
+}
+
+CompressStepStats Compression::step_stats() const {
+  CompressStepStats stats;
+  for (std::size_t i = 0; i < n_; ++i) stats.halted += halted_[i] ? 1 : 0;
+  for (const int32_t vertex : ms_.vertex) {
+    const auto i = static_cast<std::size_t>(vertex);
+    stats.marked_halted_by_step += halted_[i] == 1 ? 1 : 0;
+    stats.marked_halted_by_floor += halted_[i] == 2 ? 1 : 0;
+    stats.failed_placements += halted_[i] && arriving_[i] ? 1 : 0;
+    stats.arrived += arrived_[i];
+  }
+  return stats;
+}
+
+CompressResult Compression::run(const std::function<void(int, int, int)>& progress) {
   CompressResult result;
+  const std::size_t nm = ms_.vertex.size();
   result.marked_count = static_cast<int>(nm);
-  int arrived_count = 0;
   double min_ratio = 1.0;
   int step = 0;
-  auto all_done = [&] {
-    for (std::size_t m = 0; m < nm; ++m) {
-      if (!arrived[static_cast<std::size_t>(ms.vertex[m])] && ms.halt_count[m] < params.halt_patience)
-        return false;
-    }
-    return true;
-  };
-
-  while (step < params.max_steps && !all_done()) {
-    // 1. Edge spring forces, at both endpoints' slots.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ne, kGrain), [&](const auto& r) {
-      edge_range(r.begin(), r.end(), topo.edges, x, v, rest, ks, kd, edge_slot, edge_f);
-    });
-    // 2. Altitude spring forces and current smallest heights.
-    // The ratio height / initial height of this state is reduced on the way (min is exact in
-    // any order, so this stays deterministic). Default springs: the vectorized kernel.
-    const double ratio =
-        fast_altitude
-            ? tbb::parallel_reduce(
-                  tbb::blocked_range<std::size_t>(0, nt, kGrain), 1.0e300,
-                  [&](const auto& r, double m) {
-                    return std::min(
-                        m, altitude_range(r.begin(), r.end(), tets, x, h0_all, ks, corner_slot, corner_f));
-                  },
-                  [](double a, double b) { return std::min(a, b); })
-            : parallel_min(nt, [&](std::size_t t) {
-                const auto g =
-                    tet_geometry(corner(x, t, 0), corner(x, t, 1), corner(x, t, 2), corner(x, t, 3));
-                const auto f = altitude_forces(g, h0_spring[t], ks, params.reaction_to_face);
-                double nmax = 0.0, r = 1.0e300;
-                for (int k = 0; k < 4; ++k) {
-                  const double n2 = squared_norm(g.n[static_cast<std::size_t>(k)]);
-                  nmax = std::max(nmax, n2);
-                  r = std::min(r, g.vol6 / (std::sqrt(n2) * h0_all[t][static_cast<std::size_t>(k)]));
-                }
-                const double minh = g.vol6 / std::sqrt(nmax);
-                for (std::size_t k = 0; k < 4; ++k) {
-                  corner_f[static_cast<std::size_t>(corner_slot[t * 4 + k])] = {f[k], minh};
-                }
-                return r;
-              });
-    min_ratio = std::min(min_ratio, ratio);
-    // 3. Directions of the marked vertices.
-    parallel_each(nm, [&](std::size_t m) {
-      const auto i = static_cast<std::size_t>(ms.vertex[m]);
-      if (arrived[i]) return;
-      Vec3 sum{};
-      bool one_pair = true;  // a vertex on surfaces of several label pairs heads for `closest`
-      for (int64_t s = vb_csr.begin(i); s < vb_csr.end(i); ++s) {
-        const auto face = static_cast<std::size_t>(vb_csr.item[static_cast<std::size_t>(s)]);
-        const auto& f = topo.boundary_faces[face];
-        one_pair = one_pair && topo.boundary_face_labels[face] ==
-                                   topo.boundary_face_labels[static_cast<std::size_t>(
-                                       vb_csr.item[static_cast<std::size_t>(vb_csr.begin(i))])];
-        sum += triangle_area_vector(x[static_cast<std::size_t>(f[0])], x[static_cast<std::size_t>(f[1])],
-                                    x[static_cast<std::size_t>(f[2])]);
-      }
-      const double len = one_pair && !ms.point_target[m] ? norm(sum) : 0.0;
-      if (len > 0.0) {
-        ms.no_normal[m] = 0;
-        ms.dir[m] = (ms.side[m] > 0 ? -1.0 / len : 1.0 / len) * sum;
-      } else {
-        ms.no_normal[m] = 1;
-        ms.dir[m] = normalized(ms.closest[m] - x[i]);
-      }
-    });
-    // 4. Trial positions and velocities.
-    parallel_each(n, [&](std::size_t i) {
-      halted[i] = 0;
-      arriving[i] = 0;
-      newly[i] = 0;
-      if (fixed[i]) {
-        xt[i] = x[i];
-        vtr[i] = Vec3{};
-        moving[i] = 0;
-        return;
-      }
-      Vec3 force{};
-      for (int64_t s = ve_csr.begin(i); s < ve_csr.end(i); ++s) force += edge_f[static_cast<std::size_t>(s)];
-      double minh = 1.0e300;
-      for (int64_t s = vt_csr.begin(i); s < vt_csr.end(i); ++s) {
-        const CornerForce& c = corner_f[static_cast<std::size_t>(s)];
-        force += c.f;
-        minh = std::min(minh, c.minh);
-      }
-      const double limit = sfrac * minh;
-      step_limit2[i] = limit * limit;
-      const int32_t m = slot[i];
-      if (m >= 0) {
-        const Vec3& d = ms.dir[static_cast<std::size_t>(m)];
-        const Vec3 w = v[i] - dot(v[i], d) * d;
-        const Vec3 w1 = w + (dt * inv_mass[i]) * (force - dot(force, d) * d);
-        const double s = params.speed * ell[i] * dt;
-        xt[i] = x[i] + s * d + dt * (semi ? w1 : w);
-        vtr[i] = (s / dt) * d + w1;
-      } else {
-        const Vec3 a = inv_mass[i] * force;
-        if (semi) {
-          vtr[i] = v[i] + dt * a;
-          xt[i] = x[i] + dt * vtr[i];
-        } else {
-          xt[i] = x[i] + dt * v[i];
-          vtr[i] = v[i] + dt * a;
-        }
-      }
-      if (params.clamp_steps) {
-        const double len = norm(xt[i] - x[i]);
-        if (len > kClamp * limit) {
-          const double c = kClamp * limit / len;
-          xt[i] = x[i] + c * (xt[i] - x[i]);
-          vtr[i] *= c;
-        }
-      }
-      moving[i] = xt[i] == x[i] ? 0 : 1;
-    });
-    // 5. Surface queries where the 1-Lipschitz bound allows an arrival; placement.
-    parallel_each(nm, [&](std::size_t m) {
-      const auto i = static_cast<std::size_t>(ms.vertex[m]);
-      ms.queried[m] = 0;
-      if (arrived[i]) return;
-      const double tol = params.arrival_tolerance * ell[i];
-      const double travel = ms.travel[m] + norm(xt[i] - x[i]);
-      if (!ms.no_normal[m] && ms.abs_dist[m] - travel > tol) return;
-      const BoundaryTarget b = boundary(static_cast<int32_t>(i), xt[i]);
-      ms.queried[m] = 1;
-      ms.pending_dist[m] = b.signed_distance;
-      ms.pending_closest[m] = b.closest;
-      ms.point_target[m] = b.point_target ? 1 : 0;
-      // Heading straight for `closest`, a vertex that would reach it this step arrives.
-      const bool reaches = ms.no_normal[m] && norm(ms.closest[m] - x[i]) <= params.speed * ell[i] * dt + tol;
-      if (reaches || b.signed_distance * ms.side[m] <= 0.0 || std::abs(b.signed_distance) <= tol) {
-        arriving[i] = 1;
-        xt[i] = b.closest;
-        moving[i] = xt[i] == x[i] ? 0 : 1;
-      }
-    });
-    // 6. Step rule (not for a placement on the surface).
-    parallel_each(n, [&](std::size_t i) {
-      if (moving[i] && !arriving[i] && squared_norm(xt[i] - x[i]) > step_limit2[i]) {
-        halted[i] = 1;
-        xt[i] = x[i];
-      }
-    });
-    // 7. Height floor: Jacobi fixed point over the tets.
-    std::vector<int32_t> round_halted;
-    parallel_each(nt, [&](std::size_t t) { bad[t] = tet_is_bad(t) ? 1 : 0; });
-    parallel_each(n, [&](std::size_t i) {
-      if (!moving[i] || halted[i]) return;
-      for (int64_t s = vt_csr.begin(i); s < vt_csr.end(i); ++s) {
-        if (bad[static_cast<std::size_t>(vt_csr.item[static_cast<std::size_t>(s)] >> 2)]) {
-          newly[i] = 1;
-          return;
-        }
-      }
-    });
-    for (std::size_t i = 0; i < n; ++i) {
-      if (newly[i]) round_halted.push_back(static_cast<int32_t>(i));
-    }
-    std::vector<int32_t> candidates, next;
-    while (!round_halted.empty()) {
-      for (int32_t i : round_halted) {
-        const auto u = static_cast<std::size_t>(i);
-        halted[u] = 2;  // by the height floor
-        xt[u] = x[u];
-      }
-      candidates.clear();
-      for (int32_t i : round_halted) {
-        const auto u = static_cast<std::size_t>(i);
-        for (int64_t s = vt_csr.begin(u); s < vt_csr.end(u); ++s) {
-          const auto t = static_cast<std::size_t>(vt_csr.item[static_cast<std::size_t>(s)] >> 2);
-          if (tet_stamp[t] != stamp) {
-            tet_stamp[t] = stamp;
-            candidates.push_back(static_cast<int32_t>(t));
-          }
-        }
-      }
-      ++stamp;
-      next.clear();
-      for (int32_t t : candidates) {
-        const auto u = static_cast<std::size_t>(t);
-        if (!tet_is_bad(u)) continue;
-        for (int32_t c : tets[u]) {
-          const auto cu = static_cast<std::size_t>(c);
-          if (moving[cu] && !halted[cu]) next.push_back(c);
-        }
-      }
-      std::sort(next.begin(), next.end());
-      next.erase(std::unique(next.begin(), next.end()), next.end());
-      round_halted.swap(next);
-    }
-    // 8. Commit.
-    parallel_each(n, [&](std::size_t i) {
-      if (fixed[i]) return;
-      if (halted[i]) {
-        v[i] = Vec3{};
-      } else {
-        v[i] = vtr[i];
-      }
-      const int32_t m = slot[i];
-      if (m < 0) {
-        if (!halted[i]) x[i] = xt[i];
-        return;
-      }
-      const auto mu = static_cast<std::size_t>(m);
-      if (halted[i]) {
-        ++ms.halt_count[mu];
-        return;
-      }
-      ms.halt_count[mu] = 0;
-      if (ms.queried[mu]) {
-        ms.abs_dist[mu] = std::abs(ms.pending_dist[mu]);
-        ms.closest[mu] = ms.pending_closest[mu];
-        ms.travel[mu] = 0.0;
-      } else {
-        ms.travel[mu] += norm(xt[i] - x[i]);
-      }
-      x[i] = xt[i];
-      if (arriving[i]) {
-        fixed[i] = 1;
-        arrived[i] = 1;
-        v[i] = Vec3{};
-      }
-    });
-    CompressStepStats stats;
-    for (std::size_t i = 0; i < n; ++i) stats.halted += halted[i] ? 1 : 0;
-    for (std::size_t m = 0; m < nm; ++m) {
-      const auto i = static_cast<std::size_t>(ms.vertex[m]);
-      stats.marked_halted_by_step += halted[i] == 1 ? 1 : 0;
-      stats.marked_halted_by_floor += halted[i] == 2 ? 1 : 0;
-      stats.failed_placements += halted[i] && arriving[i] ? 1 : 0;
-    }
-    arrived_count = 0;
-    for (std::size_t m = 0; m < nm; ++m) arrived_count += arrived[static_cast<std::size_t>(ms.vertex[m])];
+  while (step < params_.max_steps && !all_done()) {
+    min_ratio = std::min(min_ratio, altitude_springs());
+    marked_directions();
+    trial_positions();
+    arrival_queries();
+    step_rule();
+    height_floor();
+    commit();
+    CompressStepStats stats = step_stats();
+    result.arrived_count = stats.arrived;
     ++step;
-    if (params.record_history) {
-      const double after = parallel_min(nt, [&](std::size_t t) { return height_ratio(x, t); });
-      stats.arrived = arrived_count;
-      stats.min_height_ratio = after;
+    if (params_.record_history) {
+      stats.min_height_ratio = parallel_min(nt_, [&](std::size_t t) { return height_ratio(x_, t); });
       result.history.push_back(stats);
     }
-    if (progress) progress(step, arrived_count, static_cast<int>(nm));
+    if (progress) progress(step, stats.arrived, static_cast<int>(nm));
   }
+  CompressResult summarized = summary(step, min_ratio);
+  summarized.marked_count = result.marked_count;
+  summarized.arrived_count = result.arrived_count;
+  summarized.history = std::move(result.history);
+  return summarized;
+}
 
-  // Summary.
-  if (nt)
-    min_ratio = std::min(min_ratio, parallel_min(nt, [&](std::size_t t) { return height_ratio(x, t); }));
-  result.steps = step;
-  result.arrived_count = arrived_count;
+CompressResult Compression::summary(int steps, double min_ratio) {
+  CompressResult result;
+  const std::size_t nm = ms_.vertex.size();
+  if (nt_) min_ratio = std::min(min_ratio, parallel_min(nt_, [&](std::size_t t) { return height_ratio(x_, t); }));
+  result.steps = steps;
   result.min_height_ratio = min_ratio;
-  result.halted_at_end.assign(n, 0);
+  result.halted_at_end.assign(n_, 0);
   std::vector<double> left(nm, 0.0);
   parallel_each(nm, [&](std::size_t m) {
-    const auto i = static_cast<std::size_t>(ms.vertex[m]);
-    if (!arrived[i]) left[m] = std::abs(boundary(static_cast<int32_t>(i), x[i]).signed_distance);
+    const auto i = static_cast<std::size_t>(ms_.vertex[m]);
+    if (!arrived_[i]) left[m] = std::abs(boundary_(static_cast<int32_t>(i), x_[i]).signed_distance);
   });
   double sum_left = 0.0;
   for (std::size_t m = 0; m < nm; ++m) {
-    const auto i = static_cast<std::size_t>(ms.vertex[m]);
-    if (arrived[i]) continue;
+    const auto i = static_cast<std::size_t>(ms_.vertex[m]);
+    if (arrived_[i]) continue;
     result.max_distance_left = std::max(result.max_distance_left, left[m]);
     sum_left += left[m];
-    if (step > 0 && halted[i]) result.halted_at_end[i] = 1;
-    if (ms.halt_count[m] >= params.halt_patience) {
+    if (steps > 0 && halted_[i]) result.halted_at_end[i] = 1;
+    if (ms_.halt_count[m] >= params_.halt_patience) {
       ++result.stuck_count;
     } else {
       ++result.moving_count;
@@ -667,9 +621,21 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
   }
   const int not_arrived = result.stuck_count + result.moving_count;
   result.mean_distance_left = not_arrived ? sum_left / not_arrived : 0.0;
-  result.positions = std::move(x);
-  result.arrived = std::move(arrived);
+  result.positions = std::move(x_);
+  result.arrived = std::move(arrived_);
   return result;
+}
+
+}  // namespace
+
+CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level,
+                                    const BoundaryQueryFn& boundary, const CompressParams& params,
+                                    const std::function<void(int, int, int)>& progress) {
+  check_params(params);
+  const std::vector<int32_t>* levels = find_levels(mesh);
+  check_input(mesh, marked, max_level, boundary, levels);
+  Compression compression(mesh, marked, max_level, levels, boundary, params);
+  return compression.run(progress);
 }
 
 }  // namespace tetpress

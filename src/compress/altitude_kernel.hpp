@@ -1,0 +1,24 @@
+// The vectorized altitude-spring kernel of the compression step loop: forces, smallest current
+// heights and the min height ratio of a range of tets, two at a time in vector registers.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "tetpress/geometry.hpp"
+#include "tetpress/tet_mesh.hpp"
+
+namespace tetpress::compress_detail {
+
+// Altitude springs (4 per tet, reaction on the face) of tets [t0, t1) at positions x with
+// initial heights h0: the force on corner k of tet t goes to corner_f[4 t + k] (the
+// vertex->tets CSR item of that corner), the tet's smallest current height to tet_minh[t];
+// returns the min over the range of height / initial height. The arithmetic is that of
+// tet_geometry + altitude_forces and of the height loops, operation by operation in the same
+// order, so the results are bitwise the same as theirs.
+double altitude_range(std::size_t t0, std::size_t t1, const std::vector<Tet>& tets, const std::vector<Vec3>& x,
+                      const std::vector<std::array<double, 4>>& h0, double ks, std::vector<Vec3>& corner_f,
+                      std::vector<double>& tet_minh);
+
+}  // namespace tetpress::compress_detail
