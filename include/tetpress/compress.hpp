@@ -47,7 +47,10 @@
 // 91.1% with the paper's halting), so it is off by default.
 //
 // Stop: when every marked vertex has arrived or has been halted `halt_patience`
-// consecutive steps, or after max_steps.
+// consecutive steps, or after max_steps, or (stall_steps > 0) when the last stall_steps steps
+// brought fewer than stall_arrival_fraction * the marked count new arrivals: the last few
+// vertices that keep trying can take hundreds of steps over the whole d-mesh (saltdome -l 13:
+// 87 arrivals in the last 300 of 359 steps); they are left to the improvement stage's placement.
 //
 // Boundary queries: the signed distance is 1-Lipschitz, so a marked vertex is queried only
 // when the path travelled since its last query could have reached the surface (within the
@@ -96,6 +99,8 @@ struct CompressParams {
                                      // smallest height of an incident tet in one step
   int max_steps = 3000;              // step cap
   int halt_patience = 20;            // a marked vertex halted this many consecutive steps is stuck
+  int stall_steps = 20;              // stop when these many steps brought fewer arrivals than
+  double stall_arrival_fraction = 0.001;  // this fraction of the marked vertices (0 steps: never)
   double arrival_tolerance = 0.01;   // |signed distance| below this * l_i counts as arrived
   int altitude_springs_per_tet = 4;  // 4 (one per vertex) or 3 (largest initial height dropped)
   bool reaction_to_face = true;      // barycentric reaction on the face; false: one-sided
@@ -122,7 +127,8 @@ struct CompressResult {
   int marked_count = 0;
   int arrived_count = 0;
   int stuck_count = 0;                     // not arrived, halted >= halt_patience consecutive steps
-  int moving_count = 0;                    // not arrived, not stuck (the step cap ended the run)
+  int moving_count = 0;                    // not arrived, not stuck (the step cap or the stall ended the run)
+  bool stalled = false;                    // the stall rule ended the run
   double max_distance_left = 0.0;          // max |signed distance| over non-arrived marked vertices
   double mean_distance_left = 0.0;         // mean of the same (0 when all arrived)
   double min_height_ratio = 1.0;           // min over steps and tets of height / initial height

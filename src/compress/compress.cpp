@@ -54,6 +54,8 @@ void check_params(const CompressParams& p) {
   if (!(p.max_step_fraction > 0.0)) fail("max_step_fraction must be > 0");
   if (p.max_steps < 0) fail("max_steps must be >= 0");
   if (p.halt_patience < 1) fail("halt_patience must be >= 1");
+  if (p.stall_steps < 0) fail("stall_steps must be >= 0");
+  if (!(p.stall_arrival_fraction >= 0.0)) fail("stall_arrival_fraction must be >= 0");
   if (!(p.arrival_tolerance >= 0.0)) fail("arrival_tolerance must be >= 0");
   if (p.altitude_springs_per_tet != 3 && p.altitude_springs_per_tet != 4) {
     fail("altitude_springs_per_tet must be 3 or 4");
@@ -570,7 +572,10 @@ CompressResult Compression::run(const std::function<void(int, int, int)>& progre
   result.marked_count = static_cast<int>(nm);
   double min_ratio = 1.0;
   int step = 0;
-  while (step < params_.max_steps && !all_done()) {
+  std::vector<int> arrived_after;  // per step
+  const double stall_arrivals = params_.stall_arrival_fraction * static_cast<double>(nm);
+  bool stalled = false;
+  while (step < params_.max_steps && !all_done() && !stalled) {
     min_ratio = std::min(min_ratio, altitude_springs());
     marked_directions();
     trial_positions();
@@ -586,11 +591,16 @@ CompressResult Compression::run(const std::function<void(int, int, int)>& progre
       result.history.push_back(stats);
     }
     if (progress) progress(step, stats.arrived, static_cast<int>(nm));
+    arrived_after.push_back(stats.arrived);
+    const auto window = static_cast<std::size_t>(params_.stall_steps);
+    stalled = window > 0 && arrived_after.size() > window &&
+              static_cast<double>(stats.arrived - arrived_after[arrived_after.size() - 1 - window]) < stall_arrivals;
   }
   CompressResult summarized = summary(step, min_ratio);
   summarized.marked_count = result.marked_count;
   summarized.arrived_count = result.arrived_count;
   summarized.history = std::move(result.history);
+  summarized.stalled = stalled;
   return summarized;
 }
 

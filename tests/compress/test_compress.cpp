@@ -206,6 +206,44 @@ TEST(CompressRun, MarkedVertexCrossingAPlaneIsPlacedOnItAndFixed) {
   EXPECT_GT(compress_test::min_signed_volume6(r2.positions, two.tets), 0.0);
 }
 
+TEST(CompressRun, StallEndsARunWhoseLastVertexNoLongerArrives) {
+  // Vertex 3 arrives within a few steps. Vertex 4 lies inside its model {z < 0}, so it moves out
+  // along its outward normal (down), away from the plane: it keeps moving and never arrives.
+  TetMesh two = one_tet();
+  two.vertices.push_back({0.3, 0.3, -1.0});
+  two.tets.push_back({0, 2, 1, 4});
+  two.int_cell_data[0].second.push_back(3);
+  two.tet_region.push_back(1);
+  CompressParams params;
+  params.max_steps = 200;
+  params.clamp_steps = true;  // long steps are shortened: vertex 4 is never halted (stuck)
+  params.ks = 0.01;           // soft springs: the face under vertex 3 hardly moves
+  params.kd = 0.0;
+  params.stall_steps = 0;     // never: the step cap ends the run
+  const auto near = plane_below(0.55), away = plane_below(0.0);
+  const BoundaryQueryFn targets = [&](int32_t v, const Vec3& p) { return v == 4 ? away(p) : near(p); };
+  const auto capped = compress_to_boundary(two, {0, 0, 0, 1, 1}, 3, targets, params);
+  ASSERT_EQ(capped.arrived_count, 1);
+  EXPECT_EQ(capped.steps, 200);
+  EXPECT_FALSE(capped.stalled);
+  params.stall_steps = 20;  // no arrival in 20 steps: stop
+  int last_step = 0, last_arrival_step = 0, arrived_before = 0;
+  const auto stalled = compress_to_boundary(two, {0, 0, 0, 1, 1}, 3, targets, params,
+                                            [&](int step, int arrived, int) {
+                                              if (arrived > arrived_before) last_arrival_step = step;
+                                              arrived_before = arrived;
+                                              last_step = step;
+                                            });
+  EXPECT_TRUE(stalled.stalled);
+  EXPECT_EQ(stalled.arrived_count, 1);
+  EXPECT_EQ(stalled.steps, last_step);
+  EXPECT_EQ(stalled.steps, std::max(last_arrival_step, 0) + 20);  // the first window without an arrival
+  EXPECT_EQ(stalled.stuck_count + stalled.moving_count, 1);
+  EXPECT_GT(compress_test::min_signed_volume6(stalled.positions, two.tets), 0.0);
+  params.stall_steps = -1;
+  EXPECT_THROW(compress_to_boundary(two, {0, 0, 0, 1, 1}, 3, targets, params), InvalidInput);
+}
+
 TEST(CompressRun, RejectsBadInput) {
   const TetMesh mesh = one_tet();
   const auto target = plane_below(0.5);
