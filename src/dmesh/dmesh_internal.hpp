@@ -2,10 +2,10 @@
 // d-mesh and its inadequacies, edge bisection, diamond spines, a deterministic parallel collector.
 #pragma once
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -56,16 +56,24 @@ constexpr std::array<std::array<int, 2>, 6> kTetEdges = {{{0, 1}, {0, 2}, {0, 3}
 // emitted, sorted (so the same for any thread count: T must be totally ordered by value).
 template <class T, class Emit>
 std::vector<T> collect_sorted(std::size_t n, const Emit& emit) {
-  tbb::enumerable_thread_specific<std::vector<T>> local;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    std::vector<T>& out = local.local();
-    for (std::size_t i = r.begin(); i != r.end(); ++i) emit(i, out);
+  // Two passes over blocks of items: count, then write at exact offsets, so that no more than
+  // the result is ever held (per-thread vectors would hold up to twice it while merged).
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<std::size_t> offset(blocks + 1, 0);
+  const auto each_block = [&](auto&& use) {
+    tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
+      std::vector<T> out;
+      for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) emit(i, out);
+      use(b, out);
+    });
+  };
+  each_block([&](std::size_t b, const std::vector<T>& out) { offset[b + 1] = out.size(); });
+  for (std::size_t b = 0; b < blocks; ++b) offset[b + 1] += offset[b];
+  std::vector<T> all(offset[blocks]);
+  each_block([&](std::size_t b, const std::vector<T>& out) {
+    std::copy(out.begin(), out.end(), all.begin() + static_cast<std::ptrdiff_t>(offset[b]));
   });
-  std::size_t total = 0;
-  for (const auto& v : local) total += v.size();
-  std::vector<T> all;
-  all.reserve(total);
-  for (const auto& v : local) all.insert(all.end(), v.begin(), v.end());
   tbb::parallel_sort(all.begin(), all.end());
   return all;
 }

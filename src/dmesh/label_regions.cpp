@@ -126,22 +126,24 @@ RegionLabels label_regions(DMesh& dmesh, const RegionSampleFn& sample, const Reg
   for (std::size_t t = 0; t < nt; ++t) stats.centroid_labelled += by_centroid[t];
 
   // 4. Marks, and the bisection of internal edges with both ends marked.
+  // The d-mesh's arrays move into the work mesh (and back in step 6): no copy of them is held.
+  for (const auto& [name, values] : mesh.int_cell_data)
+    if (values.size() != nt) throw InvalidInput("label_regions: cell data \"" + name + "\" has the wrong size");
   WorkMesh work;
-  work.positions = mesh.vertices;
-  work.phi = dmesh.phi;
+  work.positions = std::move(mesh.vertices);
+  work.phi = std::move(dmesh.phi);
   work.forced.assign(nv, 0);
   work.grid_boundary.assign(nv, 0);
-  work.tets = mesh.tets;
-  work.region = label;
+  work.tets = std::move(mesh.tets);
+  work.region = std::move(label);
   work.input_vertices = nv;
   bool has_level = false;
-  for (const auto& [name, values] : mesh.int_cell_data) {
-    if (values.size() != nt) throw InvalidInput("label_regions: cell data \"" + name + "\" has the wrong size");
+  for (auto& [name, values] : mesh.int_cell_data) {
     if (name == "level" && !has_level) {
       has_level = true;
       work.level_slot = work.cell_data.size();
     }
-    work.cell_data.push_back(values);
+    work.cell_data.push_back(std::move(values));
   }
   if (!has_level) work.level_slot = work.cell_data.size() + 1;  // no level array: nothing counts splits
   std::vector<uint8_t> dmesh_marked = dmesh.marked;
