@@ -339,7 +339,11 @@ int run_mesh(const MeshCommandOptions& options) {
 
   if (!options.report.empty()) {
     nlohmann::json timings = nlohmann::json::object();
-    for (const StageTiming& timing : result.stats.timings) timings[timing.stage] = timing.seconds;
+    nlohmann::json peak_mb = nlohmann::json::object();
+    for (const StageTiming& timing : result.stats.timings) {
+      timings[timing.stage] = timing.seconds;
+      peak_mb[timing.stage] = static_cast<double>(timing.peak_rss_bytes) / (1024.0 * 1024.0);
+    }
     const PipelineStats& stats = result.stats;
     const nlohmann::json report = {
         {"tetpress_version", "0.1.0"},
@@ -367,7 +371,8 @@ int run_mesh(const MeshCommandOptions& options) {
           {"marked", stats.marked},
           {"arrived", stats.arrived},
           {"halted", stats.stuck},
-          {"still_moving_at_step_cap", stats.still_moving},
+          {"still_moving", stats.still_moving},
+          {"stalled", stats.compress_stalled},
           {"max_distance_left", stats.max_distance_left},
           {"mean_distance_left", stats.mean_distance_left},
           {"min_height_ratio", stats.min_height_ratio}}},
@@ -390,6 +395,7 @@ int run_mesh(const MeshCommandOptions& options) {
           {"interfaces", interfaces_json(measured.pairs, model, stats.finest_edge_length)}}},
         {"evaluate_seconds", evaluate_seconds},
         {"seconds", timings},
+        {"peak_memory_mb", peak_mb},  // the process's peak resident memory at each stage's end
         {"total_seconds", seconds},
         {"tets_per_second", seconds > 0.0 ? static_cast<double>(quality.n_tets) / seconds : 0.0}};
     write_text_atomically(options.report, report.dump(1) + "\n");

@@ -1,48 +1,95 @@
 #!/usr/bin/env bash
-# Prints a table of end-to-end meshing runs: per-stage seconds, tets, tets/s and peak memory
-# (bytes per tet), for tetpress on the given models and edge lengths, and TetGen 1.5 beside
-# it when `tetgen` is installed (Debian package tetgen; -pq1.2 on the same surface).
-# Usage: bench/pipeline/bench_mesh.sh [build_dir] [model.obj:edge ...]
+# Prints end-to-end meshing figures in one run: tetpress per case (tets, seconds per stage,
+# whole-process wall time, tets/s, peak memory and bytes per tet, dihedral range), TetGen 1.5
+# and Gmsh HXT on the same surfaces beside it, and optionally a size sweep of the per-tet time.
+# Usage: bench/pipeline/bench_mesh.sh [build_dir] [--sweep model:level,level,...] [case ...]
+#   case = model:edge[:hxt_size:tetgen_volume]; the peers run only where their sizes are given
+#   (pick them so that all three make about as many tets). Models: .obj / .off, or a multi-region
+#   .json / .msh (tetpress only). Default: spot at -e 0.5% with both peers near 1M tets, saltdome
+#   at -l 13, and no sweep.
+# tets/s is output tets per second of whole-process wall time less tetpress's own evaluation of
+# the result (its fidelity measure, which the peers do not do); both are printed.
+# Peers: TetGen from Debian's tetgen (-pq1.414/10 -a VOLUME), Gmsh from python3-gmsh through
+# gmsh_hxt.py (surface remeshed at HXT_SIZE, Mesh.Algorithm3D = 10, all cores); their quality
+# from ../shared/tools/tetquality.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-build="${1:-$root/build}"
-shift || true
+build="$root/build"
+if [ $# -gt 0 ] && [ "${1#--}" = "$1" ] && [ -d "$1" ]; then
+  build="$1"
+  shift
+fi
+sweep=""
+if [ $# -gt 1 ] && [ "$1" = "--sweep" ]; then
+  sweep="$2"
+  shift 2
+fi
 cases=("$@")
+data="$root/../shared/data"
 if [ ${#cases[@]} -eq 0 ]; then
-  data="$root/../shared/data/single"
-  cases=("$data/spot.obj:2%" "$data/spot.obj:1%" "$data/spot.obj:0.5%" "$data/fandisk.obj:1%" "$data/rocker-arm.obj:0.5%")
+  cases=("$data/single/spot.obj:0.5%:0.0141:2e-6" "$data/multi/saltdome/multi.json:l13")
 fi
 tetpress="$build/apps/tetpress/tetpress"
+tetquality="$root/../shared/tools/tetquality"
+python=/usr/bin/python3
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-printf '%-14s %-6s %9s %8s %8s %8s %8s %8s %8s %9s %8s %7s %7s\n' model edge tets grid_s dmesh_s comp_s impr_s total_s wall_s tets/s B/tet min_deg max_deg
-for entry in "${cases[@]}"; do
-  model="${entry%%:*}"
-  edge="${entry##*:}"
-  name="$(basename "$model" .obj)"
-  /usr/bin/time -f '%e %M' -o "$work/time" "$tetpress" "$model" -o "$work/mesh.msh" -e "$edge" --report "$work/report.json" -q
+# run_tetpress MODEL SIZE: one run (SIZE = an -e value, or lN for -l N); prints one table row.
+run_tetpress() {
+  local model="$1" size="$2" name args
+  name="$(basename "$(dirname "$model")")/$(basename "$model")"
+  if [ "${size#l}" != "$size" ]; then args=(-l "${size#l}"); else args=(-e "$size"); fi
+  /usr/bin/time -f '%e %M' -o "$work/time" "$tetpress" "$model" "${args[@]}" -o "$work/mesh.msh" \
+    --report "$work/report.json" -q
   read -r wall rss_kb < "$work/time"
-  /usr/bin/python3 - "$work/report.json" "$name" "$edge" "$wall" "$rss_kb" <<'PY'
+  "$python" - "$work/report.json" "$name" "$size" "$wall" "$rss_kb" <<'PY'
 import json, sys
-r = json.load(open(sys.argv[1])); name, edge, wall, rss_kb = sys.argv[2], sys.argv[3], float(sys.argv[4]), int(sys.argv[5])
-s = r["seconds"]; q = r["quality"]; tets = q["tets"]
-print(f"{name:<14} {edge:<6} {tets:>9} {s.get('grid', 0):>8.2f} {s.get('dmesh', 0):>8.2f} {s.get('compress', 0):>8.2f} "
-      f"{s.get('improve', 0):>8.2f} {r['total_seconds']:>8.2f} {wall:>8.2f} {tets / r['total_seconds']:>9.0f} "
-      f"{rss_kb * 1024 / tets:>8.0f} {q['min_dihedral_deg']:>7.2f} {q['max_dihedral_deg']:>7.2f}")
+r = json.load(open(sys.argv[1])); name, size, wall, rss_kb = sys.argv[2], sys.argv[3], float(sys.argv[4]), int(sys.argv[5])
+s = r["seconds"]; q = r["quality"]; tets = q["tets"]; ev = r.get("evaluate_seconds", 0.0)
+print(f"{name:<24} {size:<6} {tets:>9} {s.get('grid', 0):>6.2f} {s.get('dmesh', 0):>6.2f} {s.get('regions', 0):>6.2f} "
+      f"{s.get('compress', 0):>6.2f} {s.get('improve', 0):>6.2f} {wall:>7.2f} {ev:>6.2f} {tets / (wall - ev):>8.0f} "
+      f"{rss_kb / 1024:>7.0f} {rss_kb * 1024 / tets:>6.0f} {q['min_dihedral_deg']:>6.2f} {q['max_dihedral_deg']:>7.2f}")
 PY
+}
+
+# peer_row MESHER MODEL MESH WALL RSS_KB: one row from tetquality's figures.
+peer_row() {
+  "$tetquality" "$3" > "$work/tq.json"
+  "$python" - "$work/tq.json" "$1" "$2" "$4" "$5" <<'PY'
+import json, sys
+q = json.load(open(sys.argv[1])); who, name, wall, rss_kb = sys.argv[2], sys.argv[3], float(sys.argv[4]), int(sys.argv[5])
+tets = q["n_tets"]
+print(f"{who:<8} {name:<24} {tets:>9} {wall:>7.2f} {tets / wall:>8.0f} {rss_kb / 1024:>7.0f} {rss_kb * 1024 / tets:>6.0f} "
+      f"{q['min_dihedral_deg']:>6.2f} {q['max_dihedral_deg']:>7.2f}")
+PY
+}
+
+echo "tetpress ($(nproc) cores)"
+printf '%-24s %-6s %9s %6s %6s %6s %6s %6s %7s %6s %8s %7s %6s %6s %7s\n' model size tets grid dmesh regions compr improve wall_s eval_s tets/s peak_MB B/tet min max
+peers=()
+for entry in "${cases[@]}"; do
+  IFS=: read -r model size hxt_size tetgen_volume <<< "$entry"
+  run_tetpress "$model" "$size"
+  if [ -n "${hxt_size:-}" ]; then peers+=("$model:$hxt_size:$tetgen_volume"); fi
 done
 
-if command -v tetgen > /dev/null; then
+if [ ${#peers[@]} -gt 0 ]; then
   echo
-  printf '%-14s %-8s %9s %8s %9s %8s %7s %7s\n' model switches tets wall_s tets/s B/tet min_deg max_deg
-  for entry in "${cases[@]}"; do
-    model="${entry%%:*}"
-    name="$(basename "$model" .obj)"
-    [ -f "$work/$name.off" ] || /usr/bin/python3 - "$model" "$work/$name.off" <<'PY'
-import sys
+  echo "peers on the same surfaces"
+  printf '%-8s %-24s %9s %7s %8s %7s %6s %6s %7s\n' mesher model tets wall_s tets/s peak_MB B/tet min max
+  for entry in "${peers[@]}"; do
+    IFS=: read -r model hxt_size tetgen_volume <<< "$entry"
+    name="$(basename "$(dirname "$model")")/$(basename "$model")"
+    if command -v tetgen > /dev/null; then
+      "$python" - "$model" "$work/surface.off" <<'PY'
+import shutil, sys
 v, f = [], []
-for line in open(sys.argv[1]):
+src = sys.argv[1]
+if src.endswith(".off"):
+    shutil.copy(src, sys.argv[2])
+    sys.exit()
+for line in open(src):
     t = line.split()
     if t and t[0] == "v": v.append(t[1:4])
     elif t and t[0] == "f": f.append([int(x.split("/")[0]) - 1 for x in t[1:]])
@@ -51,18 +98,39 @@ with open(sys.argv[2], "w") as out:
     for p in v: out.write(" ".join(p) + "\n")
     for p in f: out.write(f"{len(p)} " + " ".join(map(str, p)) + "\n")
 PY
-    for switches in -pq1.2; do
-      /usr/bin/time -f '%e %M' -o "$work/time" tetgen "$switches" -Q "$work/$name.off" > /dev/null
+      /usr/bin/time -f '%e %M' -o "$work/time" tetgen -pq1.414/10 -a"$tetgen_volume" -Q "$work/surface.off" > /dev/null
       read -r wall rss_kb < "$work/time"
-      "$root/../shared/tools/tetquality" "$work/$name.1.ele" > "$work/tq.json"
-      /usr/bin/python3 - "$work/tq.json" "$name" "$switches" "$wall" "$rss_kb" <<'PY'
+      peer_row TetGen "$name" "$work/surface.1.ele" "$wall" "$rss_kb"
+      rm -f "$work"/surface.1.*
+    fi
+    if "$python" -c "import gmsh" 2> /dev/null; then
+      /usr/bin/time -f '%e %M' -o "$work/time" "$python" "$root/bench/pipeline/gmsh_hxt.py" "$model" "$hxt_size" "$work/hxt.msh" 10
+      read -r wall rss_kb < "$work/time"
+      peer_row HXT "$name" "$work/hxt.msh" "$wall" "$rss_kb"
+      rm -f "$work/hxt.msh"
+    fi
+  done
+fi
+
+if [ -n "$sweep" ]; then
+  model="${sweep%%:*}"
+  levels="${sweep#*:}"
+  echo
+  echo "size sweep: seconds per million output tets (whole process less the evaluation)"
+  printf '%-6s %9s %8s %8s %7s %6s\n' level tets wall_s s/Mtet ratio B/tet
+  first=""
+  for level in ${levels//,/ }; do
+    /usr/bin/time -f '%e %M' -o "$work/time" "$tetpress" "$model" -l "$level" -o "$work/mesh.msh" \
+      --report "$work/report.json" -q
+    read -r wall rss_kb < "$work/time"
+    row="$("$python" - "$work/report.json" "$level" "$wall" "$rss_kb" "${first:-0}" <<'PY'
 import json, sys
-q = json.load(open(sys.argv[1])); name, sw, wall, rss_kb = sys.argv[2], sys.argv[3], float(sys.argv[4]), int(sys.argv[5])
-tets = q["n_tets"]
-print(f"{name:<14} {sw:<8} {tets:>9} {wall:>8.2f} {tets / wall:>9.0f} {rss_kb * 1024 / tets:>8.0f} "
-      f"{q['min_dihedral_deg']:>7.2f} {q['max_dihedral_deg']:>7.2f}")
+r = json.load(open(sys.argv[1])); level, wall, rss_kb, first = sys.argv[2], float(sys.argv[3]), int(sys.argv[4]), float(sys.argv[5])
+tets = r["quality"]["tets"]; per = (wall - r.get("evaluate_seconds", 0.0)) / tets * 1e6
+print(f"{per:.6f} {level:<6} {tets:>9} {wall:>8.2f} {per:>8.2f} {per / (first or per):>7.2f} {rss_kb * 1024 / tets:>6.0f}")
 PY
-      rm -f "$work/$name".1.*
-    done
+)"
+    [ -n "$first" ] || first="${row%% *}"
+    echo "${row#* }"
   done
 fi

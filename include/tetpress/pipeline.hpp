@@ -44,6 +44,7 @@ struct MeshOptions {
 struct StageTiming {
   std::string stage;
   double seconds = 0.0;
+  int64_t peak_rss_bytes = 0;  // the process's peak resident memory so far, at the stage's end (0: unknown)
 };
 
 struct PipelineStats {
@@ -60,7 +61,8 @@ struct PipelineStats {
   int marked = 0;
   int arrived = 0;
   int stuck = 0;
-  int still_moving = 0;
+  int still_moving = 0;          // not arrived, not stuck: the step cap or the stall ended the run
+  bool compress_stalled = false;  // the stall rule (CompressParams::stall_steps) ended the run
   double max_distance_left = 0.0;
   double mean_distance_left = 0.0;
   double min_height_ratio = 1.0;

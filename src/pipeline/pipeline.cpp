@@ -11,6 +11,8 @@
 #include <memory>
 #include <optional>
 
+#include <sys/resource.h>
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
@@ -25,13 +27,20 @@
 namespace tetpress {
 namespace {
 
+// The peak resident set of this process so far (getrusage; 0 where it fails).
+int64_t peak_resident_bytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return static_cast<int64_t>(usage.ru_maxrss) * 1024;  // kilobytes on Linux
+}
+
 class StageClock {
  public:
   StageClock(PipelineStats& stats, std::string stage)
       : stats_(stats), stage_(std::move(stage)), start_(std::chrono::steady_clock::now()) {}
   ~StageClock() {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    stats_.timings.push_back({stage_, seconds});
+    stats_.timings.push_back({stage_, seconds, peak_resident_bytes()});
     spdlog::debug("{}: {:.3f} s", stage_, seconds);
   }
   StageClock(const StageClock&) = delete;
@@ -484,6 +493,7 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
     stats.arrived = compressed.arrived_count;
     stats.stuck = compressed.stuck_count;
     stats.still_moving = compressed.moving_count;
+    stats.compress_stalled = compressed.stalled;
     stats.max_distance_left = compressed.max_distance_left;
     stats.mean_distance_left = compressed.mean_distance_left;
     stats.min_height_ratio = compressed.min_height_ratio;
