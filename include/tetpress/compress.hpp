@@ -51,6 +51,9 @@
 // brought fewer than stall_arrival_fraction * the marked count new arrivals: the last few
 // vertices that keep trying can take hundreds of steps over the whole d-mesh (saltdome -l 13:
 // 87 arrivals in the last 300 of 359 steps); they are left to the improvement stage's placement.
+// (Off by default: on one region the later steps, arrivals or not, still relax the mesh, and
+// stopping early costs angles: cheburashka -e 0.5% 26.0/127.9 -> 25.0/137.4 deg, rocker-arm
+// -e 0.5% -> 23.8/132.5 with 20 steps.)
 //
 // Boundary queries: the signed distance is 1-Lipschitz, so a marked vertex is queried only
 // when the path travelled since its last query could have reached the surface (within the
@@ -99,8 +102,10 @@ struct CompressParams {
                                      // smallest height of an incident tet in one step
   int max_steps = 3000;              // step cap
   int halt_patience = 20;            // a marked vertex halted this many consecutive steps is stuck
-  int stall_steps = 20;              // stop when these many steps brought fewer arrivals than
-  double stall_arrival_fraction = 0.001;  // this fraction of the marked vertices (0 steps: never)
+  // Stop when stall_steps steps brought fewer arrivals than stall_arrival_fraction of the
+  // marked vertices (0 steps: never; tetpress uses it for several regions, see MeshOptions).
+  int stall_steps = 0;
+  double stall_arrival_fraction = 0.001;
   double arrival_tolerance = 0.01;   // |signed distance| below this * l_i counts as arrived
   int altitude_springs_per_tet = 4;  // 4 (one per vertex) or 3 (largest initial height dropped)
   bool reaction_to_face = true;      // barycentric reaction on the face; false: one-sided

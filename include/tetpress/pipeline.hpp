@@ -39,6 +39,9 @@ struct MeshOptions {
   // there are 20 / 140 degrees): boxes_sphere -l 12 kept its sphere 2.2% short of its volume
   // without these rounds, 1.0% with them down to 22 degrees, 0.9% down to 21.
   double multi_region_last_pending_floor_deg = 21.0;
+  // For several regions the compression stops when 20 steps bring fewer arrivals than 0.1% of
+  // the marked vertices (CompressParams::stall_steps; 0: as `compress` says).
+  int multi_region_stall_steps = 20;
 };
 
 struct StageTiming {

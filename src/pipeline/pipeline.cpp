@@ -483,7 +483,8 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
     int deepest = stats.max_level;
     for (const auto& [name, values] : result.mesh.int_cell_data)
       if (name == "level" && !values.empty()) deepest = std::max(deepest, *std::max_element(values.begin(), values.end()));
-    const CompressParams& cp = options.compress;
+    CompressParams cp = options.compress;
+    if (stats.multi_region && options.multi_region_stall_steps > 0) cp.stall_steps = options.multi_region_stall_steps;
     const CompressResult compressed = compress_to_boundary(result.mesh, dmesh.marked, deepest, boundary,
                                                            cp, compress_progress);
     result.mesh.vertices = compressed.positions;
