@@ -567,13 +567,12 @@ CompressStepStats Compression::step_stats() const {
 }
 
 CompressResult Compression::run(const std::function<void(int, int, int)>& progress) {
-  CompressResult result;
   const std::size_t nm = ms_.vertex.size();
-  result.marked_count = static_cast<int>(nm);
-  double min_ratio = 1.0;
-  int step = 0;
+  std::vector<CompressStepStats> history;
   std::vector<int> arrived_after;  // per step
   const double stall_arrivals = params_.stall_arrival_fraction * static_cast<double>(nm);
+  double min_ratio = 1.0;
+  int step = 0, arrived = 0;
   bool stalled = false;
   while (step < params_.max_steps && !all_done() && !stalled) {
     min_ratio = std::min(min_ratio, altitude_springs());
@@ -584,24 +583,24 @@ CompressResult Compression::run(const std::function<void(int, int, int)>& progre
     height_floor();
     commit();
     CompressStepStats stats = step_stats();
-    result.arrived_count = stats.arrived;
+    arrived = stats.arrived;
     ++step;
     if (params_.record_history) {
       stats.min_height_ratio = parallel_min(nt_, [&](std::size_t t) { return height_ratio(x_, t); });
-      result.history.push_back(stats);
+      history.push_back(stats);
     }
-    if (progress) progress(step, stats.arrived, static_cast<int>(nm));
-    arrived_after.push_back(stats.arrived);
+    if (progress) progress(step, arrived, static_cast<int>(nm));
+    arrived_after.push_back(arrived);
     const auto window = static_cast<std::size_t>(params_.stall_steps);
     stalled = window > 0 && arrived_after.size() > window &&
-              static_cast<double>(stats.arrived - arrived_after[arrived_after.size() - 1 - window]) < stall_arrivals;
+              static_cast<double>(arrived - arrived_after[arrived_after.size() - 1 - window]) < stall_arrivals;
   }
-  CompressResult summarized = summary(step, min_ratio);
-  summarized.marked_count = result.marked_count;
-  summarized.arrived_count = result.arrived_count;
-  summarized.history = std::move(result.history);
-  summarized.stalled = stalled;
-  return summarized;
+  CompressResult result = summary(step, min_ratio);
+  result.marked_count = static_cast<int>(nm);
+  result.arrived_count = arrived;
+  result.history = std::move(history);
+  result.stalled = stalled;
+  return result;
 }
 
 CompressResult Compression::summary(int steps, double min_ratio) {

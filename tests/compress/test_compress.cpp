@@ -149,6 +149,16 @@ TetMesh one_tet() {
   return m;
 }
 
+// one_tet with a second tet below its base face, apex 4 at (0.3, 0.3, -1).
+TetMesh two_tets() {
+  TetMesh m = one_tet();
+  m.vertices.push_back({0.3, 0.3, -1.0});
+  m.tets.push_back({0, 2, 1, 4});
+  m.int_cell_data[0].second.push_back(3);
+  m.tet_region.push_back(1);
+  return m;
+}
+
 compress_test::ShapeFn plane_below(double z0) {  // model = {z < z0}
   return [z0](const Vec3& p) { return BoundaryTarget{{p.x, p.y, z0}, p.z - z0}; };
 }
@@ -193,11 +203,7 @@ TEST(CompressRun, MarkedVertexCrossingAPlaneIsPlacedOnItAndFixed) {
   EXPECT_EQ(r.max_distance_left, 0.0);
   EXPECT_GT(compress_test::min_signed_volume6(r.positions, mesh.tets), 0.0);
   // Fixed once placed: a second marked vertex that never arrives keeps the run going.
-  TetMesh two = mesh;
-  two.vertices.push_back({0.3, 0.3, -1.0});
-  two.tets.push_back({0, 2, 1, 4});
-  two.int_cell_data[0].second.push_back(3);
-  two.tet_region.push_back(1);
+  const TetMesh two = two_tets();
   CompressParams long_run;
   long_run.max_steps = 200;
   const auto r2 = compress_to_boundary(two, {0, 0, 0, 1, 1}, 3, compress_test::per_vertex(plane_below(0.55)), long_run);
@@ -209,11 +215,7 @@ TEST(CompressRun, MarkedVertexCrossingAPlaneIsPlacedOnItAndFixed) {
 TEST(CompressRun, StallEndsARunWhoseLastVertexNoLongerArrives) {
   // Vertex 3 arrives within a few steps. Vertex 4 lies inside its model {z < 0}, so it moves out
   // along its outward normal (down), away from the plane: it keeps moving and never arrives.
-  TetMesh two = one_tet();
-  two.vertices.push_back({0.3, 0.3, -1.0});
-  two.tets.push_back({0, 2, 1, 4});
-  two.int_cell_data[0].second.push_back(3);
-  two.tet_region.push_back(1);
+  const TetMesh two = two_tets();
   CompressParams params;
   params.max_steps = 200;
   params.clamp_steps = true;  // long steps are shortened: vertex 4 is never halted (stuck)

@@ -88,43 +88,46 @@ TEST(Improve, FlipsAndSmoothingEachHelp) {
   expect_valid(b);
 }
 
-TEST(Improve, InterfacesAndLabelsAreKept) {
+// kuhn_box(4, 3, 3, 0.45, 13) with the tets of centroid x < 2 labelled 1, the others 2.
+TetMesh two_region_box() {
   TetMesh mesh = kuhn_box(4, 3, 3, 0.45, 13);
   for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
     Vec3 c;
     for (const int32_t v : mesh.tets[t]) c += mesh.vertices[at(v)];
     mesh.tet_region[t] = c.x / 4.0 < 2.0 ? 1 : 2;
   }
+  return mesh;
+}
+
+// Six times the volume of the tets labelled `label`.
+double label_volume6(const TetMesh& mesh, int32_t label) {
+  double volume = 0.0;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    if (mesh.tet_region[t] == label)
+      volume += signed_volume6(mesh.vertices[at(mesh.tets[t][0])], mesh.vertices[at(mesh.tets[t][1])],
+                               mesh.vertices[at(mesh.tets[t][2])], mesh.vertices[at(mesh.tets[t][3])]);
+  return volume;
+}
+
+TEST(Improve, InterfacesAndLabelsAreKept) {
+  TetMesh mesh = two_region_box();
   const auto interfaces = interface_faces(mesh);
   ASSERT_FALSE(interfaces.empty());
   ImproveConstraints c = box_constraints(mesh);
   for (const auto& [face, pair] : interfaces)
     for (const int32_t v : face) c.role[at(v)] = VertexRole::fixed;  // interface vertices stay
-  double volume1 = 0.0;
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
-    if (mesh.tet_region[t] == 1)
-      volume1 += signed_volume6(mesh.vertices[at(mesh.tets[t][0])], mesh.vertices[at(mesh.tets[t][1])],
-                                mesh.vertices[at(mesh.tets[t][2])], mesh.vertices[at(mesh.tets[t][3])]);
+  const double volume1 = label_volume6(mesh, 1);
   const ImproveResult r = improve_mesh(mesh, c);
   EXPECT_GT(r.stats.min_quality_after_deg, r.stats.min_quality_before_deg);
   expect_valid(mesh);
   EXPECT_EQ(interface_faces(mesh), interfaces);
-  double after1 = 0.0;
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
-    if (mesh.tet_region[t] == 1)
-      after1 += signed_volume6(mesh.vertices[at(mesh.tets[t][0])], mesh.vertices[at(mesh.tets[t][1])],
-                               mesh.vertices[at(mesh.tets[t][2])], mesh.vertices[at(mesh.tets[t][3])]);
+  const double after1 = label_volume6(mesh, 1);
   EXPECT_NEAR(after1, volume1, 1e-9 * volume1);
 }
 
 // Free vertices on the hull or on an interface (roles given as free) are kept in place.
 TEST(Improve, FreeVerticesOnSurfacesStay) {
-  TetMesh mesh = kuhn_box(4, 3, 3, 0.45, 13);
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-    Vec3 c;
-    for (const int32_t v : mesh.tets[t]) c += mesh.vertices[at(v)];
-    mesh.tet_region[t] = c.x / 4.0 < 2.0 ? 1 : 2;
-  }
+  TetMesh mesh = two_region_box();
   const std::vector<Vec3> start = mesh.vertices;
   std::vector<uint8_t> on_surface(mesh.vertices.size(), 0);
   for (const auto& [face, pair] : interface_faces(mesh))
