@@ -266,6 +266,7 @@ nlohmann::json improve_json(const PipelineStats& stats) {
           {"relabelled_tets", s.relabelled},
           {"vertices_inserted", s.edge_splits[0] + s.edge_splits[1]},
           {"vertices_inserted_on_surfaces", s.edge_splits[1]},
+          {"edge_contractions", s.edge_contractions},
           {"flip_attempts", s.flip_attempts},
           {"smoothing_moves", s.smoothing_moves},
           {"vertices_smoothed", s.vertices_smoothed},
@@ -274,7 +275,7 @@ nlohmann::json improve_json(const PipelineStats& stats) {
           {"halted_placed", s.pending_placed},
           {"max_distance_left", s.max_pending_distance_after},
           {"seconds", {{"total", s.seconds}, {"placement", s.placement_seconds}, {"smoothing", s.smoothing_seconds},
-                       {"flips", s.flip_seconds}}}};
+                       {"flips", s.flip_seconds}, {"contraction", s.contraction_seconds}}}};
 }
 
 }  // namespace
@@ -410,11 +411,12 @@ int run_mesh(const MeshCommandOptions& options) {
       for (const int64_t count : s.edge_removals) removals += count;
       for (const int64_t count : s.hull_edge_removals) removals += count;
       std::cerr << fmt::format("tetpress: improvement {:.2f}..{:.2f} -> {:.2f}..{:.2f} deg in {:.2f} s: {} edge removals, "
-                               "{} 2-3 flips, {} smoothing moves, {} vertices inserted, {} of {} halted placed, {} rounds\n",
+                               "{} 2-3 flips, {} smoothing moves, {} vertices inserted, {} contracted, {} of {} halted placed, "
+                               "{} rounds\n",
                                s.min_dihedral_before_deg, s.max_dihedral_before_deg, s.min_dihedral_after_deg,
                                s.max_dihedral_after_deg, s.seconds, with_thousands(removals), with_thousands(s.flips_23),
                                with_thousands(s.smoothing_moves), with_thousands(s.edge_splits[0] + s.edge_splits[1]),
-                               with_thousands(s.pending_placed), with_thousands(s.pending), s.rounds);
+                               with_thousands(s.edge_contractions), with_thousands(s.pending_placed), with_thousands(s.pending), s.rounds);
     }
     std::cerr << fmt::format("tetpress: dihedral angles {:.2f}..{:.2f} deg, radius ratio min {:.3f}, inverted {}\n",
                              quality.min_dihedral_deg, quality.max_dihedral_deg, quality.min_radius_ratio,

@@ -37,7 +37,10 @@
 // 493K tets below the target; the stage takes 17.6 s instead of 30.6 s).
 // New tets below the target join the worklist. The stage ends when a round changes nothing,
 // when stall_rounds rounds in a row neither raise the worst quality nor shrink the worklist,
-// or after max_rounds.
+// or after max_rounds. The tets still below insertion_below_deg then get a last resort: edge
+// contraction (contraction_rounds), e.g. a flat tet on an interface at a corner of the hull
+// where a junction curve turns, whose four corners are all on the interface: no flip, move or
+// split helps there, merging a curve vertex into the corner does (saltdome -l 13).
 //
 // Fidelity: a surface vertex stays on its surface (every accepted position is a projection),
 // and a smoothing call moves it only where every incident surface edge keeps its midpoint within
@@ -104,6 +107,14 @@ struct ImproveParams {
   // the worst quality around rises.
   bool insertion = true;
   double insertion_below_deg = 25.0;
+  // Edge contraction, the last resort: after the rounds above, up to contraction_rounds
+  // rounds try, for each tet still below insertion_below_deg, to merge an end of one of its
+  // edges (shortest first) into the other (src/improve/contraction.hpp), smooth the
+  // kept end and its neighbours, and keep it only where the worst quality around rises; each
+  // such round then smooths and flips. The merged vertex is in no tet afterwards
+  // (ImproveResult::contracted).
+  bool contraction = true;
+  int contraction_rounds = 3;
   int smoothing_iterations = 6;      // ascent steps per vertex per round
   int line_search_steps = 8;         // step halvings tried per ascent step
   double active_window_deg = 0.5;    // smoothing: tets within this of the worst steer the step
@@ -145,6 +156,7 @@ struct ImproveStats {
   std::array<int64_t, 16> hull_edge_removals{};  // the same for hull edges (by tets around them)
   int64_t flips_23 = 0;
   std::array<int64_t, 2> edge_splits{};  // vertices inserted on interior / surface edges
+  int64_t edge_contractions = 0;          // vertices merged into a neighbour (contraction)
   int64_t relabelled = 0;  // tets with constrained corners given a neighbour's label to be flipped
   int64_t flip_attempts = 0;        // worklist tets tried
   int64_t smoothing_moves = 0;      // accepted ascent steps and centroid moves
@@ -160,6 +172,7 @@ struct ImproveStats {
   double smoothing_seconds = 0.0;
   double flip_seconds = 0.0;
   double placement_seconds = 0.0;
+  double contraction_seconds = 0.0;
 };
 
 struct ImproveResult {
@@ -169,11 +182,15 @@ struct ImproveResult {
   // Per inserted vertex (mesh.vertices index input count + i): the input vertex whose target
   // it follows, -1 for a free one.
   std::vector<int32_t> inserted_parent;
+  // Per vertex (inserted ones included): 1 when an edge contraction merged it into a
+  // neighbour; it is then in no tet (the caller may drop it from mesh.vertices).
+  std::vector<uint8_t> contracted;
 };
 
 // Improves `mesh` in place: positions, tets (new tets take the label of the tets they replace;
-// int_cell_data values: the largest of theirs); the number of tets may change, and inserted
-// vertices are appended to mesh.vertices (none is removed). Deterministic for any thread count. Throws
+// int_cell_data values: the largest of theirs); the number of tets may change, inserted
+// vertices are appended to mesh.vertices, and contracted ones stay there in no tet (flagged in
+// ImproveResult::contracted; indices never change). Deterministic for any thread count. Throws
 // InvalidInput for wrong sizes, out-of-range indices, a constrained vertex without a target
 // function, or bad parameters. Never makes the worst quality worse nor inverts a tet; the
 // inverted tets of an input (if any) are left as they are.

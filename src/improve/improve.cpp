@@ -103,6 +103,7 @@ ImproveResult improve_mesh(TetMesh& mesh, const ImproveConstraints& constraints,
   result.pending_left = schedule.pending();
   result.roles = schedule.roles();
   result.inserted_parent = schedule.parents();
+  result.contracted = schedule.contracted();
 
   const MeshFigures after = measure(mesh, params);
   stats.tets_after = static_cast<int64_t>(mesh.tets.size());

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -27,6 +28,10 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
+// A contraction whose merged tets start below this fraction of the worst quality around is not
+// smoothed and measured (see try_contraction).
+constexpr double kHopelessContraction = 0.2;
+
 void sort_unique(std::vector<int32_t>& v) {
   std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
@@ -44,6 +49,7 @@ Schedule::Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const I
       params_(params),
       stats_(stats) {
   input_vertices_ = positions_.size();
+  contracted_.assign(positions_.size(), 0);
   label_volume_ = constraints.label_volume;
   // A free vertex on the hull or on a face between two labels would move that surface: it
   // stays where it is.
@@ -87,6 +93,7 @@ double Schedule::quality_of_slot(int32_t t) const {
 void Schedule::refresh(int32_t t) {
   if (at(t) >= quality_.size()) quality_.resize(topology_.slot_count(), kInvalidQuality);
   if (at(t) >= tet_tried_.size()) tet_tried_.resize(topology_.slot_count(), 0);
+  if (at(t) >= contraction_tried_.size()) contraction_tried_.resize(topology_.slot_count(), 0);
   quality_[at(t)] = quality_of_slot(t);
 }
 
@@ -269,6 +276,7 @@ void Schedule::apply(const FlipPlan& plan) {
     refresh(n);
     touched_.push_back(n);
     tet_tried_[at(n)] = 0;
+    contraction_tried_[at(n)] = 0;
     for (const int32_t v : topology_.tet(n)) vertex_changed_[at(v)] = clock_;
   }
   if (plan.kind == FlipKind::edge_removal)
@@ -389,6 +397,7 @@ bool Schedule::try_insertion(int32_t t) {
     roles_.push_back(plan.role);
     pending_.push_back(0);
     parent_.push_back(plan.parent < 0 ? -1 : origin(plan.parent));
+    contracted_.push_back(0);
     vertex_changed_.push_back(clock_);
     vertex_tried_.push_back(0);
     const std::vector<int32_t> slots = topology_.replace(plan.removed, plan.added, plan.labels, plan.new_hull);
@@ -446,10 +455,124 @@ bool Schedule::try_insertion(int32_t t) {
     roles_.pop_back();
     pending_.pop_back();
     parent_.pop_back();
+    contracted_.pop_back();
     vertex_changed_.pop_back();
     vertex_tried_.pop_back();
   }
   return false;
+}
+
+bool Schedule::try_contraction(int32_t t) {
+  // Edges shortest first.
+  const Tet tet = topology_.tet(t);
+  std::array<std::pair<double, int>, 6> edges;
+  for (int e = 0; e < 6; ++e) {
+    const auto& w = kEdgeWings[static_cast<std::size_t>(e)];
+    edges[static_cast<std::size_t>(e)] = {squared_norm(positions_[at(tet[at(w[0])])] - positions_[at(tet[at(w[1])])]), e};
+  }
+  std::sort(edges.begin(), edges.end());
+  const SmoothingWorld world{topology_, positions_, roles_, pending_, target_};
+  ContractionPlan plan;
+  SmoothingScratch scratch;
+  std::vector<int32_t> star, region_before, region_after;
+  for (const auto& [length, e] : edges) {
+    const auto& w = kEdgeWings[static_cast<std::size_t>(e)];
+    for (const auto& [gone, kept] : {std::pair{tet[at(w[0])], tet[at(w[1])]}, std::pair{tet[at(w[1])], tet[at(w[0])]}}) {
+      if (!plan_edge_contraction(topology_, positions_, roles_, pending_, target_, gone, kept, plan)) continue;
+      // The vertices whose stars the edit touches and the worst quality around them before it.
+      std::vector<int32_t> around;
+      for (const int32_t r : plan.removed)
+        for (const int32_t u : topology_.tet(r)) around.push_back(u);
+      sort_unique(around);
+      region_before.clear();
+      for (const int32_t u : around) {
+        topology_.star(u, star);
+        region_before.insert(region_before.end(), star.begin(), star.end());
+      }
+      sort_unique(region_before);
+      double before = std::numeric_limits<double>::infinity();
+      for (const int32_t r : region_before) before = std::min(before, quality_[at(r)]);
+      // Hopeless before smoothing: a merged tet far below the worst quality around. Measured on
+      // saltdome -l 12: below 0.2 of it, 653 of 2443 undone tries and 13 of 557 kept ones.
+      double merged = std::numeric_limits<double>::infinity();
+      for (const Tet& k : plan.added)
+        merged = std::min(merged, tet_quality(positions_[at(k[0])], positions_[at(k[1])], positions_[at(k[2])],
+                                              positions_[at(k[3])], weights_));
+      if (merged < kHopelessContraction * before) continue;
+      std::vector<Tet> old_tets;
+      std::vector<int32_t> old_labels;
+      std::vector<std::pair<uint64_t, uint64_t>> old_stamps;  // flip and contraction tries
+      for (const int32_t r : plan.removed) {
+        old_tets.push_back(topology_.tet(r));
+        old_labels.push_back(topology_.label(r));
+        old_stamps.emplace_back(tet_tried_[at(r)], contraction_tried_[at(r)]);
+      }
+      const std::vector<int32_t> slots = topology_.replace(plan.removed, plan.added, plan.labels, plan.new_hull, gone);
+      around.erase(std::find(around.begin(), around.end(), gone));
+      std::vector<std::pair<int32_t, Vec3>> moved;  // vertex, old position
+      auto smooth = [&](int32_t v) {
+        if (roles_[at(v)] == VertexRole::fixed) return;
+        topology_.star(v, star);
+        const Vec3 old = positions_[at(v)];
+        if (smooth_vertex(world, {v, roles_[at(v)], pending_[at(v)] != 0}, star, smoothing_, scratch).moves > 0)
+          moved.emplace_back(v, old);
+      };
+      smooth(kept);
+      for (const int32_t u : around) smooth(u);
+      smooth(kept);
+      region_after.clear();
+      for (const int32_t u : around) {
+        topology_.star(u, star);
+        region_after.insert(region_after.end(), star.begin(), star.end());
+      }
+      sort_unique(region_after);
+      double after = std::numeric_limits<double>::infinity();
+      for (const int32_t r : region_after) after = std::min(after, quality_of_slot(r));
+      if (after > before + params_.min_improvement_deg) {
+        contracted_[at(gone)] = 1;
+        ++clock_;
+        for (const int32_t r : region_after) {
+          refresh(r);
+          touched_.push_back(r);
+        }
+        for (const int32_t u : around) {
+          topology_.star(u, star);
+          stamp_star(star, clock_);
+        }
+        for (const int32_t n : slots) tet_tried_[at(n)] = contraction_tried_[at(n)] = 0;
+        ++stats_.edge_contractions;
+        return true;
+      }
+      // Undo: positions, then the tets (which may come back in other slots: their stamps follow).
+      for (auto it = moved.rbegin(); it != moved.rend(); ++it) positions_[at(it->first)] = it->second;
+      const std::vector<int32_t> restored = topology_.replace(slots, old_tets, old_labels, plan.old_hull);
+      for (std::size_t i = 0; i < restored.size(); ++i) {
+        refresh(restored[i]);
+        touched_.push_back(restored[i]);
+        std::tie(tet_tried_[at(restored[i])], contraction_tried_[at(restored[i])]) = old_stamps[i];
+      }
+    }
+  }
+  return false;
+}
+
+int64_t Schedule::contract_worklist() {
+  std::vector<std::pair<double, int32_t>> ranked;
+  for (const int32_t t : worklist_)
+    if (topology_.alive(t) && quality_[at(t)] < params_.insertion_below_deg) ranked.emplace_back(quality_[at(t)], t);
+  std::sort(ranked.begin(), ranked.end());
+  int64_t contractions = 0;
+  if (contraction_tried_.size() < topology_.slot_count()) contraction_tried_.resize(topology_.slot_count(), 0);
+  for (const auto& [q0, t] : ranked) {
+    if (!topology_.alive(t) || quality_[at(t)] != q0) continue;  // removed or changed by an earlier edit
+    uint64_t changed = 0;
+    for (const int32_t v : topology_.tet(t)) changed = std::max(changed, vertex_changed_[at(v)]);
+    if (changed <= contraction_tried_[at(t)]) continue;  // nothing around it changed since its last try
+    contraction_tried_[at(t)] = clock_;
+    if (try_contraction(t)) ++contractions;
+  }
+  ++clock_;
+  return contractions;
 }
 
 void Schedule::rebuild_worklist(const std::vector<int32_t>& touched) {
@@ -533,6 +656,35 @@ int Schedule::run() {
       if (params_.flips) {
         const Stopwatch watch(stats_.flip_seconds);
         round.flips = flip_worklist();
+        rebuild_worklist(touched_);
+      }
+      round.worklist = static_cast<int64_t>(worklist_.size());
+      round.min_quality = params_.target_quality_deg;
+      for (const int32_t t : worklist_) round.min_quality = std::min(round.min_quality, quality_[at(t)]);
+      stats_.history.push_back(round);
+      ++rounds;
+    }
+  }
+  // Last resort for the tets still below insertion_below_deg: contraction, then a round of
+  // smoothing and flips around what it changed.
+  if (params_.contraction && params_.flips) {
+    for (int c = 0; c < params_.contraction_rounds; ++c) {
+      touched_.clear();
+      ImproveRound round;
+      {
+        const Stopwatch watch(stats_.contraction_seconds);
+        round.flips = contract_worklist();
+      }
+      if (round.flips == 0) break;
+      rebuild_worklist(touched_);
+      if (params_.smoothing) {
+        const Stopwatch watch(stats_.smoothing_seconds);
+        round.smoothing_moves = smooth_worklist();
+        rebuild_worklist(touched_);
+      }
+      {
+        const Stopwatch watch(stats_.flip_seconds);
+        round.flips += flip_worklist();
         rebuild_worklist(touched_);
       }
       round.worklist = static_cast<int64_t>(worklist_.size());

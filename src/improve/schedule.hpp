@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "improve/contraction.hpp"
 #include "improve/flips.hpp"
 #include "improve/insertion.hpp"
 #include "improve/smoothing.hpp"
@@ -27,6 +28,8 @@ class Schedule {
   // Per vertex added by insertion (index input vertex count + i): the vertex whose target it
   // follows (-1 for a free vertex).
   const std::vector<int32_t>& parents() const { return parent_; }
+  // Per vertex: 1 when contracted into a neighbour (it is in no tet).
+  const std::vector<uint8_t>& contracted() const { return contracted_; }
 
  private:
   // Each returns how many changes it made.
@@ -40,6 +43,11 @@ class Schedule {
   // Splits an edge of t where that, with the new vertex and its neighbours smoothed, raises the
   // worst quality around it; undone otherwise. Returns whether it kept one.
   bool try_insertion(int32_t t);
+  // Merges an end of one of t's edges (shortest first, either end) into the other where that,
+  // with the kept end and its neighbours smoothed, raises the worst quality around it; undone
+  // otherwise. Returns whether it kept one.
+  bool try_contraction(int32_t t);
+  int64_t contract_worklist();  // try_contraction for the worklist tets below insertion_below_deg
   // A tet whose four vertices all lie on junction curves or points sits where three or more
   // regions meet: it may take the label of a face neighbour when that lets a flip improve it
   // (its faces keep their vertices on the curves). Returns whether it did.
@@ -67,6 +75,7 @@ class Schedule {
   ConstraintFn target_;  // user_target_ seen through origin()
   std::size_t input_vertices_ = 0;
   std::vector<int32_t> parent_;
+  std::vector<uint8_t> contracted_;
   const ImproveParams& params_;
   bool late_rounds_ = false;  // in the rounds of last_pending_floor_deg
   std::vector<double> label_volume_;
@@ -83,6 +92,7 @@ class Schedule {
   std::vector<uint64_t> vertex_changed_;
   std::vector<uint64_t> vertex_tried_;  // tick of its last smoothing
   std::vector<uint64_t> tet_tried_;     // per slot: tick of its last flip attempt (0: never)
+  std::vector<uint64_t> contraction_tried_;  // per slot: tick of its last contraction attempt
   void stamp_star(const std::vector<int32_t>& star, uint64_t tick);
 };
 

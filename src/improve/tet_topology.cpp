@@ -201,7 +201,8 @@ std::vector<int32_t> TetTopology::replace(std::span<const int32_t> removed, std:
 }
 
 std::vector<int32_t> TetTopology::replace(std::span<const int32_t> removed, std::span<const Tet> added,
-                                          std::span<const int32_t> labels, std::span<const std::array<int32_t, 3>> new_hull) {
+                                          std::span<const int32_t> labels, std::span<const std::array<int32_t, 3>> new_hull,
+                                          int32_t dropped) {
   if (labels.size() != added.size()) throw std::logic_error("improve: one label per new tet");
   // The faces of the cavity's boundary and the tets beyond them.
   struct Outside {
@@ -287,10 +288,11 @@ std::vector<int32_t> TetTopology::replace(std::span<const int32_t> removed, std:
   for (std::size_t x = 0; x < slots.size(); ++x)
     for (const int32_t v : added[x]) vertex_tet_[static_cast<std::size_t>(v)] = slots[x];
   // Every vertex of the cavity keeps a tet (a vertex with none would be lost), except a vertex
-  // that the new tets leave out on purpose: the caller removes it (remove_last_vertex).
+  // that the new tets leave out on purpose: the last one (the caller removes it with
+  // remove_last_vertex) or `dropped`.
   for (const int32_t v : old_vertices)
     if (const int32_t t = vertex_tet_[static_cast<std::size_t>(v)]; t == kNoTet || !alive(t) || corner_of(tet(t), v) < 0) {
-      if (static_cast<std::size_t>(v) + 1 != vertex_tet_.size())
+      if (static_cast<std::size_t>(v) + 1 != vertex_tet_.size() && v != dropped)
         throw std::logic_error("improve: a flip removed every tet of a vertex");
       vertex_tet_[static_cast<std::size_t>(v)] = kNoTet;
     }

@@ -67,9 +67,12 @@ class TetTopology {
   // a fixed order). Throws std::logic_error when `added` does not tile the cavity.
   std::vector<int32_t> replace(std::span<const int32_t> removed, std::span<const Tet> added, int32_t label,
                                std::span<const std::array<int32_t, 3>> new_hull = {});
-  // The same with one label per added tet.
+  // The same with one label per added tet. A vertex of the cavity that no added tet uses
+  // throws, except the last vertex (taken back by remove_last_vertex) and `dropped` (an edge
+  // contraction's vanishing end: it is left with no tet).
   std::vector<int32_t> replace(std::span<const int32_t> removed, std::span<const Tet> added,
-                               std::span<const int32_t> labels, std::span<const std::array<int32_t, 3>> new_hull);
+                               std::span<const int32_t> labels, std::span<const std::array<int32_t, 3>> new_hull,
+                               int32_t dropped = -1);
 
   // Gives tet t another label (the faces around it may become or stop being interfaces).
   void set_label(int32_t t, int32_t label) { label_[static_cast<std::size_t>(t)] = label; }

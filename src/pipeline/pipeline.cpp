@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include <sys/resource.h>
 
@@ -315,6 +316,30 @@ std::vector<uint8_t> hull_vertices(const TetMesh& mesh) {
   return hull;
 }
 
+// Removes the vertices flagged in `gone` (in no tet) from the result's mesh and its per-vertex
+// flags; the others keep their order.
+void drop_vertices(const std::vector<uint8_t>& gone, PipelineResult& result) {
+  if (std::find(gone.begin(), gone.end(), uint8_t{1}) == gone.end()) return;
+  std::vector<int32_t> index(result.mesh.vertices.size(), -1);
+  std::size_t next = 0;
+  for (std::size_t v = 0; v < index.size(); ++v) {
+    if (v < gone.size() && gone[v] != 0) continue;
+    index[v] = static_cast<int32_t>(next);
+    result.mesh.vertices[next] = result.mesh.vertices[v];
+    result.marked[next] = result.marked[v];
+    result.arrived[next] = result.arrived[v];
+    ++next;
+  }
+  result.mesh.vertices.resize(next);
+  result.marked.resize(next);
+  result.arrived.resize(next);
+  for (Tet& t : result.mesh.tets)
+    for (int32_t& v : t) {
+      v = index[static_cast<std::size_t>(v)];
+      if (v < 0) throw std::logic_error("pipeline: a tet uses a contracted vertex");
+    }
+}
+
 void name_regions(TetMesh& mesh, const BoundaryModel& model) {
   mesh.region_names.clear();
   for (const auto& [id, name] : model.region_names)
@@ -551,6 +576,7 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
       result.marked.push_back(on_target);
       result.arrived.push_back(on_target);
     }
+    drop_vertices(improved.contracted, result);
     stats.improved = true;
     stats.improve_target_deg = options.improve.target_quality_deg;
     stats.improve = improved.stats;
@@ -559,9 +585,9 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
     for (const int64_t count : s.edge_removals) removals += count;
     for (const int64_t count : s.hull_edge_removals) removals += count;
     spdlog::info("improve: dihedral {:.2f}..{:.2f} -> {:.2f}..{:.2f} deg, {} tets below target -> {}, {} edge removals, "
-                 "{} 2-3 flips, {} smoothing moves, {} of {} halted placed, {} rounds",
+                 "{} 2-3 flips, {} smoothing moves, {} contracted, {} of {} halted placed, {} rounds",
                  s.min_dihedral_before_deg, s.max_dihedral_before_deg, s.min_dihedral_after_deg, s.max_dihedral_after_deg,
-                 s.worklist_before, s.worklist_after, removals, s.flips_23, s.smoothing_moves, s.pending_placed, s.pending,
+                 s.worklist_before, s.worklist_after, removals, s.flips_23, s.smoothing_moves, s.edge_contractions, s.pending_placed, s.pending,
                  s.rounds);
     report(progress, "improve", 1.0);
   }

@@ -179,17 +179,19 @@ INSTANTIATE_TEST_SUITE_P(AboutAMillionTets, MeshMultiFine,
                                            MultiCase{"cgal_complex", "1%", true}, MultiCase{"saltdome", "1%", true}),
                          case_name);
 
-// The finest levels 12, 13 and 14 (all three residues modulo 3): two small cases in CI, the
-// rest with the label "slow". saltdome at level 13 falls short of the floors (18.5 / 143.0
-// degrees: two tets where the junction of the exterior and two layers turns round a vertical
-// edge of the box, a vertex halted off that corner); its floors say what it reaches.
+// The finest levels 12, 13 and 14 (all three residues modulo 3): three cases in CI, the rest
+// with the label "slow". saltdome at level 13 is the regression of edge contraction: without it
+// two tets stay at 18.5 / 143.0 degrees where the junction of the exterior and two layers turns
+// round a vertical edge of the box (a halted vertex off that corner, merged into its neighbour
+// on the junction by the contraction).
 const auto level_case_name = [](const auto& param) { return param.param.model + "_l" + std::to_string(param.param.level); };
 
 class MeshMultiLevels : public ::testing::TestWithParam<MultiCase> {};
 TEST_P(MeshMultiLevels, MeetTheFloorsAtEveryLevel) { mesh_and_judge(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(LevelSweep, MeshMultiLevels,
-                         ::testing::Values(MultiCase{"boxes_sphere", "", false, 12}, MultiCase{"boxes_sphere", "", false, 13}),
+                         ::testing::Values(MultiCase{"boxes_sphere", "", false, 12}, MultiCase{"boxes_sphere", "", false, 13},
+                                           MultiCase{"saltdome", "", false, 13}),
                          level_case_name);
 
 class MeshMultiLevelsFine : public ::testing::TestWithParam<MultiCase> {};
@@ -204,7 +206,6 @@ INSTANTIATE_TEST_SUITE_P(LevelSweep, MeshMultiLevelsFine,
                                            MultiCase{"cgal_complex", "", false, 13},
                                            MultiCase{"cgal_complex", "", false, 14},
                                            MultiCase{"saltdome", "", false, 12},
-                                           MultiCase{"saltdome", "", false, 13, 18.0, 144.0},
                                            MultiCase{"saltdome", "", false, 14}),
                          level_case_name);
 

@@ -1,0 +1,174 @@
+// Edge contraction: the role and surface conditions, the tets of the merged star, and the link
+// of the kept vertex checked to be a sphere or a disk (so the result is still a 3-manifold mesh).
+#include "improve/contraction.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <utility>
+
+#include "improve/tet_quality.hpp"
+
+namespace tetpress::improve_detail {
+namespace {
+
+using Face = std::array<int32_t, 3>;
+
+std::size_t at(int32_t v) { return static_cast<std::size_t>(v); }
+
+bool contains(const Tet& t, int32_t v) { return std::find(t.begin(), t.end(), v) != t.end(); }
+
+// The three corners of t other than corner i.
+Face face_without(const Tet& t, int i) {
+  Face f{};
+  int m = 0;
+  for (int k = 0; k < 4; ++k)
+    if (k != i) f[static_cast<std::size_t>(m++)] = t[static_cast<std::size_t>(k)];
+  return f;
+}
+
+Face sorted(Face f) {
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+// What the star of v touches: its labels, and whether v lies on the hull or on any surface
+// (a hull face or a face between two labels through v).
+struct StarFacts {
+  std::vector<int32_t> labels;
+  bool hull = false;
+  bool surface = false;
+};
+
+StarFacts facts_of(const TetTopology& topology, int32_t v, const std::vector<int32_t>& star) {
+  StarFacts f;
+  for (const int32_t t : star) {
+    f.labels.push_back(topology.label(t));
+    const Tet& k = topology.tet(t);
+    for (int i = 0; i < 4; ++i) {
+      if (k[static_cast<std::size_t>(i)] == v) continue;  // the face opposite v does not contain it
+      const int32_t n = topology.neighbour(t, i);
+      if (n == kNoTet) f.hull = true;
+      if (n == kNoTet || topology.label(n) != topology.label(t)) f.surface = true;
+    }
+  }
+  std::sort(f.labels.begin(), f.labels.end());
+  f.labels.erase(std::unique(f.labels.begin(), f.labels.end()), f.labels.end());
+  return f;
+}
+
+int32_t find_root(std::vector<int32_t>& parent, int32_t i) {
+  while (parent[at(i)] != i) {
+    parent[at(i)] = parent[at(parent[at(i)])];
+    i = parent[at(i)];
+  }
+  return i;
+}
+
+// Whether the triangles form one connected closed surface of Euler characteristic 2 (a sphere)
+// or, with boundary edges, one connected surface of characteristic 1 (a disk), no edge on more
+// than two triangles.
+bool sphere_or_disk(const std::vector<Face>& triangles) {
+  std::vector<std::pair<int32_t, int32_t>> edges;
+  std::vector<int32_t> vertices;
+  for (const Face& f : triangles) {
+    for (int i = 0; i < 3; ++i) {
+      const int32_t a = f[static_cast<std::size_t>(i)], b = f[static_cast<std::size_t>((i + 1) % 3)];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+      vertices.push_back(a);
+    }
+  }
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::pair<int32_t, int32_t>> distinct;
+  bool boundary = false;
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i > 2) return false;
+    if (j - i == 1) boundary = true;
+    distinct.push_back(edges[i]);
+    i = j;
+  }
+  const auto euler = static_cast<int64_t>(vertices.size()) - static_cast<int64_t>(distinct.size()) +
+                     static_cast<int64_t>(triangles.size());
+  if (euler != (boundary ? 1 : 2)) return false;
+  std::vector<int32_t> parent(vertices.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto index = [&](int32_t v) {
+    return static_cast<int32_t>(std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin());
+  };
+  for (const auto& [a, b] : distinct) parent[at(find_root(parent, index(a)))] = find_root(parent, index(b));
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    if (find_root(parent, static_cast<int32_t>(i)) != find_root(parent, 0)) return false;
+  return true;
+}
+
+}  // namespace
+
+bool plan_edge_contraction(const TetTopology& topology, const std::vector<Vec3>& x, const std::vector<VertexRole>& roles,
+                           const std::vector<uint8_t>& pending, const ConstraintFn& target, int32_t gone, int32_t kept,
+                           ContractionPlan& plan) {
+  plan = ContractionPlan{};
+  plan.gone = gone;
+  plan.kept = kept;
+  if (gone == kept || roles[at(gone)] == VertexRole::fixed) return false;
+  std::vector<int32_t> kept_star;
+  topology.star(gone, plan.removed);
+  topology.star(kept, kept_star);
+  const auto edge_tet = std::find_if(plan.removed.begin(), plan.removed.end(),
+                                     [&](int32_t t) { return contains(topology.tet(t), kept); });
+  if (edge_tet == plan.removed.end()) return false;
+
+  const StarFacts g = facts_of(topology, gone, plan.removed);
+  const StarFacts k = facts_of(topology, kept, kept_star);
+  if (!std::includes(k.labels.begin(), k.labels.end(), g.labels.begin(), g.labels.end())) return false;
+  if (g.hull && !k.hull) return false;
+  if (g.surface) {
+    const VertexRole rg = roles[at(gone)], rk = roles[at(kept)];
+    if (rg == VertexRole::free || !target) return false;
+    if (rk == VertexRole::free || (rg == VertexRole::curve && rk == VertexRole::surface)) return false;
+    EdgeRing ring;
+    topology.ring(gone, kept, *edge_tet, ring);
+    if (ring.kind == RingKind::closed) return false;  // the edge leaves the surface
+    // Where kept is (or, pending, will be) must lie on gone's target.
+    const Vec3 place = pending[at(kept)] != 0 ? target(kept, x[at(kept)]).closest : x[at(kept)];
+    const double length = norm(x[at(kept)] - x[at(gone)]);
+    if (norm(target(gone, place).closest - place) > 1e-6 * length) return false;
+  }
+
+  const QualityWeights angles_only{0.0, 0.0};
+  for (const int32_t t : plan.removed) {
+    const Tet& old = topology.tet(t);
+    for (int i = 0; i < 4; ++i)
+      if (old[static_cast<std::size_t>(i)] != gone && topology.neighbour(t, i) == kNoTet) {
+        const Face f = sorted(face_without(old, i));
+        plan.old_hull.push_back(f);
+        if (!contains(old, kept)) {
+          Face moved = face_without(old, i);
+          std::replace(moved.begin(), moved.end(), gone, kept);
+          plan.new_hull.push_back(sorted(moved));
+        }
+      }
+    if (contains(old, kept)) continue;
+    Tet merged = old;
+    std::replace(merged.begin(), merged.end(), gone, kept);
+    const std::array<Vec3, 4> p{x[at(merged[0])], x[at(merged[1])], x[at(merged[2])], x[at(merged[3])]};
+    if (tet_quality(p, angles_only) == kInvalidQuality) return false;
+    plan.added.push_back(merged);
+    plan.labels.push_back(topology.label(t));
+  }
+
+  // The link of `kept` afterwards: the faces opposite it in its tets that stay and in the new ones.
+  std::vector<Face> link;
+  for (const int32_t t : kept_star) {
+    if (contains(topology.tet(t), gone)) continue;
+    const Tet& s = topology.tet(t);
+    link.push_back(face_without(s, static_cast<int>(std::find(s.begin(), s.end(), kept) - s.begin())));
+  }
+  for (const Tet& s : plan.added)
+    link.push_back(face_without(s, static_cast<int>(std::find(s.begin(), s.end(), kept) - s.begin())));
+  return sphere_or_disk(link);
+}
+
+}  // namespace tetpress::improve_detail
