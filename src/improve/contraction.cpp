@@ -64,10 +64,9 @@ int32_t find_root(std::vector<int32_t>& parent, int32_t i) {
   return i;
 }
 
-// Whether the triangles form one connected closed surface of Euler characteristic 2 (a sphere)
-// or, with boundary edges, one connected surface of characteristic 1 (a disk), no edge on more
-// than two triangles.
-bool sphere_or_disk(const std::vector<Face>& triangles) {
+}  // namespace
+
+bool sphere_or_disk(const std::vector<std::array<int32_t, 3>>& triangles) {
   std::vector<std::pair<int32_t, int32_t>> edges;
   std::vector<int32_t> vertices;
   for (const Face& f : triangles) {
@@ -101,10 +100,33 @@ bool sphere_or_disk(const std::vector<Face>& triangles) {
   for (const auto& [a, b] : distinct) parent[at(find_root(parent, index(a)))] = find_root(parent, index(b));
   for (std::size_t i = 0; i < vertices.size(); ++i)
     if (find_root(parent, static_cast<int32_t>(i)) != find_root(parent, 0)) return false;
+  // Every vertex a manifold point: the edges opposite it in its triangles form one path or
+  // cycle (degrees are at most 2 since no edge has three triangles), not two fans that meet
+  // only there.
+  for (const int32_t u : vertices) {
+    std::vector<std::pair<int32_t, int32_t>> opposite;
+    for (const Face& f : triangles)
+      for (int i = 0; i < 3; ++i)
+        if (f[static_cast<std::size_t>(i)] == u)
+          opposite.emplace_back(f[static_cast<std::size_t>((i + 1) % 3)], f[static_cast<std::size_t>((i + 2) % 3)]);
+    std::vector<int32_t> around;
+    for (const auto& [a, b] : opposite) {
+      around.push_back(a);
+      around.push_back(b);
+    }
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    const auto local = [&](int32_t v) {
+      return static_cast<int32_t>(std::lower_bound(around.begin(), around.end(), v) - around.begin());
+    };
+    std::vector<int32_t> fan(around.size());
+    std::iota(fan.begin(), fan.end(), 0);
+    for (const auto& [a, b] : opposite) fan[at(find_root(fan, local(a)))] = find_root(fan, local(b));
+    for (std::size_t i = 0; i < around.size(); ++i)
+      if (find_root(fan, static_cast<int32_t>(i)) != find_root(fan, 0)) return false;
+  }
   return true;
 }
-
-}  // namespace
 
 bool plan_edge_contraction(const TetTopology& topology, const std::vector<Vec3>& x, const std::vector<VertexRole>& roles,
                            const std::vector<uint8_t>& pending, const ConstraintFn& target, int32_t gone, int32_t kept,

@@ -34,4 +34,9 @@ bool plan_edge_contraction(const TetTopology& topology, const std::vector<Vec3>&
                            const std::vector<uint8_t>& pending, const ConstraintFn& target, int32_t gone, int32_t kept,
                            ContractionPlan& plan);
 
+// Whether the triangles (vertex triples) form one connected closed surface of Euler
+// characteristic 2 (a sphere) or, with boundary edges, one connected surface of characteristic
+// 1 (a disk), no edge on more than two triangles: the link of a vertex of a tet mesh.
+bool sphere_or_disk(const std::vector<std::array<int32_t, 3>>& triangles);
+
 }  // namespace tetpress::improve_detail

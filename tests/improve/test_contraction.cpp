@@ -207,6 +207,27 @@ TEST(EdgeContraction, NothingLeftIsRefused) {
   EXPECT_FALSE(plan_edge_contraction(topology, mesh.vertices, roles, pending, {}, 0, 1, plan));
 }
 
+TEST(EdgeContraction, LinkIsASphereOrADisk) {
+  using Faces = std::vector<std::array<int32_t, 3>>;
+  const Faces tetrahedron{{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
+  EXPECT_TRUE(sphere_or_disk(tetrahedron));
+  EXPECT_TRUE(sphere_or_disk({{0, 1, 2}, {0, 2, 3}, {0, 3, 4}}));  // a fan
+  EXPECT_FALSE(sphere_or_disk({}));
+  // Two tetrahedra's boundaries sharing a vertex (a pinch), or apart.
+  Faces pinched = tetrahedron;
+  for (const auto& f : tetrahedron) pinched.push_back({f[0] == 0 ? 0 : f[0] + 3, f[1] + 3, f[2] + 3});
+  EXPECT_FALSE(sphere_or_disk(pinched));
+  Faces apart = tetrahedron;
+  for (const auto& f : tetrahedron) apart.push_back({f[0] + 4, f[1] + 4, f[2] + 4});
+  EXPECT_FALSE(sphere_or_disk(apart));
+  // Two fans sharing their centre (a disk pinched at a vertex), an edge on three triangles, an
+  // annulus (a strip closed round).
+  EXPECT_FALSE(sphere_or_disk({{0, 1, 2}, {0, 2, 3}, {0, 4, 5}, {0, 5, 6}}));
+  EXPECT_FALSE(sphere_or_disk({{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {0, 4, 5}, {0, 5, 6}, {0, 6, 4}}));  // two closed fans
+  EXPECT_FALSE(sphere_or_disk({{0, 1, 2}, {0, 1, 3}, {0, 1, 4}}));
+  EXPECT_FALSE(sphere_or_disk({{0, 1, 3}, {1, 4, 3}, {1, 2, 4}, {2, 5, 4}, {2, 0, 5}, {0, 3, 5}}));
+}
+
 TEST(EdgeContraction, EveryAcceptedContractionOfAJitteredBoxIsAValidMesh) {
   // Interior vertices free, hull vertices fixed: each accepted plan must give a mesh with
   // positive tets, conforming faces, the same hull and the same volume.
