@@ -113,6 +113,7 @@ ImproveResult improve_mesh(TetMesh& mesh, const ImproveConstraints& constraints,
   stats.worklist_after = after.below_target;
   stats.invalid_after = after.not_positive;
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    if (result.contracted[v] != 0) continue;
     if (v >= original.size() || mesh.vertices[v] != original[v]) ++stats.vertices_moved;
     if (result.pending_left[v] != 0 && constraints.target) {
       const Vec3 goal = constraints.target(static_cast<int32_t>(v), mesh.vertices[v]).closest;

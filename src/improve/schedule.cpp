@@ -530,6 +530,7 @@ bool Schedule::try_contraction(int32_t t) {
       for (const int32_t r : region_after) after = std::min(after, quality_of_slot(r));
       if (after > before + params_.min_improvement_deg) {
         contracted_[at(gone)] = 1;
+        pending_[at(gone)] = 0;  // gone, not short of its target
         ++clock_;
         for (const int32_t r : region_after) {
           refresh(r);
