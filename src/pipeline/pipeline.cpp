@@ -346,114 +346,138 @@ void name_regions(TetMesh& mesh, const BoundaryModel& model) {
     if (id != 0) mesh.region_names[id] = name;
 }
 
-}  // namespace
+// One run of the stages: each stage is a method that reads what the earlier ones left in the
+// members and adds its own (the mesh and per-vertex flags in result_, figures in result_.stats).
+class PipelineRun {
+ public:
+  PipelineRun(const BoundaryModel& model, const MeshOptions& options, const ProgressFn& progress)
+      : model_(model), options_(options), progress_(progress), stats_(result_.stats) {}
 
-PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& options, const ProgressFn& progress) {
-  PipelineResult result;
-  PipelineStats& stats = result.stats;
-  const Box3 box = bounding_box(model);
-  if (box.empty()) throw InvalidInput(fmt::format("{}: the model has no vertices", model.source));
-
-  report(progress, "distance", 0.0);
-  std::optional<BoundaryDistance> distance;
-  {
-    const StageClock clock(stats, "distance");
-    distance.emplace(model);
+  PipelineResult run() {
+    distances();
+    grid();
+    if (options_.stop_after == PipelineStage::grid) {
+      const StageClock clock(stats_, "label");
+      label_grid_tets(result_.mesh, *distance_);
+      report(progress_, "grid", 1.0);
+      return std::move(result_);
+    }
+    hull_distances();
+    DMesh dmesh = build_dmesh_stage();
+    regions(dmesh);
+    result_.mesh = std::move(dmesh.mesh);
+    result_.marked = dmesh.marked;
+    if (options_.stop_after == PipelineStage::dmesh) {
+      finish_labels();
+      report(progress_, "dmesh", 1.0);
+      return std::move(result_);
+    }
+    compress();
+    if (options_.stop_after == PipelineStage::finish && options_.finish) improve();
+    finish_labels();
+    return std::move(result_);
   }
 
-  BmtParams grid_params;
-  grid_params.coarse_cell = options.coarse_cell;
-  grid_params.min_level = options.min_level;
-  stats.coarse_cell = bmt_coarse_cell(box, grid_params);
-  grid_params.max_level = choose_level(box, options, stats.coarse_cell);
-  if (grid_params.min_level > grid_params.max_level) grid_params.min_level = grid_params.max_level;
-  stats.max_level = grid_params.max_level;
-  stats.finest_edge_length = bmt_mean_edge_length(stats.coarse_cell, stats.max_level);
-  spdlog::info("grid: level {} (finest mean edge {:.4g}, coarse cell {:.4g})", stats.max_level,
-               stats.finest_edge_length, stats.coarse_cell);
-
-  // Thin parts: the inner medial radius at each boundary vertex bounds the edge length there.
-  std::vector<double> medial_radius;
-  const double finest_edge = stats.finest_edge_length;
-  if (options.feature_levels > 0) {
-    const StageClock clock(stats, "feature size");
-    FeatureSizeParams feature_params;
-    feature_params.max_radius_fraction = std::min(0.5, 2.0 * finest_edge / box.diagonal());
-    // Thin parts (inner radius) and narrow gaps or pockets (outer radius) alike.
-    medial_radius = inner_medial_radius(model, *distance, feature_params);
-    const std::vector<double> outer = outer_medial_radius(model, *distance, feature_params);
-    for (std::size_t v = 0; v < medial_radius.size(); ++v) medial_radius[v] = std::min(medial_radius[v], outer[v]);
+ private:
+  // Distances to the model, the grid's levels and, for thin parts, the medial radii.
+  void distances() {
+    box_ = bounding_box(model_);
+    if (box_.empty()) throw InvalidInput(fmt::format("{}: the model has no vertices", model_.source));
+    report(progress_, "distance", 0.0);
+    {
+      const StageClock clock(stats_, "distance");
+      distance_.emplace(model_);
+    }
+    grid_params_.coarse_cell = options_.coarse_cell;
+    grid_params_.min_level = options_.min_level;
+    stats_.coarse_cell = bmt_coarse_cell(box_, grid_params_);
+    grid_params_.max_level = choose_level(box_, options_, stats_.coarse_cell);
+    if (grid_params_.min_level > grid_params_.max_level) grid_params_.min_level = grid_params_.max_level;
+    stats_.max_level = grid_params_.max_level;
+    stats_.finest_edge_length = bmt_mean_edge_length(stats_.coarse_cell, stats_.max_level);
+    spdlog::info("grid: level {} (finest mean edge {:.4g}, coarse cell {:.4g})", stats_.max_level,
+                 stats_.finest_edge_length, stats_.coarse_cell);
+    // Thin parts: the inner medial radius at each boundary vertex bounds the edge length there.
+    if (options_.feature_levels > 0) {
+      const StageClock clock(stats_, "feature size");
+      FeatureSizeParams feature_params;
+      feature_params.max_radius_fraction = std::min(0.5, 2.0 * stats_.finest_edge_length / box_.diagonal());
+      // Thin parts (inner radius) and narrow gaps or pockets (outer radius) alike.
+      medial_radius_ = inner_medial_radius(model_, *distance_, feature_params);
+      const std::vector<double> outer = outer_medial_radius(model_, *distance_, feature_params);
+      for (std::size_t v = 0; v < medial_radius_.size(); ++v) medial_radius_[v] = std::min(medial_radius_[v], outer[v]);
+    }
+    stats_.feature_max_level = stats_.max_level + std::max(0, options_.feature_levels);
+    grid_params_.max_level = stats_.feature_max_level;
   }
-  stats.feature_max_level = stats.max_level + std::max(0, options.feature_levels);
-  grid_params.max_level = stats.feature_max_level;
 
-  report(progress, "grid", 0.0);
-  {
-    const StageClock clock(stats, "grid");
-    const BmtGrid grid = build_bmt(box, grid_params, [&](const Vec3& centroid, double radius) {
-      if (!distance->any_within(centroid, radius)) return false;
-      if (radius > finest_edge * (1.0 + 1e-9)) return true;  // the paper's criterion to the finest level
-      if (medial_radius.empty()) return false;
-      const Triangle& nearest = model.triangles[static_cast<std::size_t>(distance->nearest(centroid).triangle)];
-      double half_thickness = medial_radius[static_cast<std::size_t>(nearest[0])];
-      for (const int32_t v : nearest) half_thickness = std::min(half_thickness, medial_radius[static_cast<std::size_t>(v)]);
-      return radius > half_thickness;
-    });
-    stats.grid_split_diamonds = static_cast<int64_t>(grid.split_count());
-    result.mesh = extract_bmt_mesh(grid);
-  }
-  stats.grid_tets = static_cast<int64_t>(result.mesh.tets.size());
-  stats.grid_vertices = static_cast<int64_t>(result.mesh.vertices.size());
-  spdlog::info("grid: {} tets, {} vertices", stats.grid_tets, stats.grid_vertices);
-  if (options.stop_after == PipelineStage::grid) {
-    const StageClock clock(stats, "label");
-    label_grid_tets(result.mesh, *distance);
-    report(progress, "grid", 1.0);
-    return result;
+  // The BMT grid refined near the boundary, as result_.mesh.
+  void grid() {
+    report(progress_, "grid", 0.0);
+    const double finest_edge = stats_.finest_edge_length;
+    {
+      const StageClock clock(stats_, "grid");
+      const BmtGrid grid = build_bmt(box_, grid_params_, [&](const Vec3& centroid, double radius) {
+        if (!distance_->any_within(centroid, radius)) return false;
+        if (radius > finest_edge * (1.0 + 1e-9)) return true;  // the paper's criterion to the finest level
+        if (medial_radius_.empty()) return false;
+        const Triangle& nearest = model_.triangles[static_cast<std::size_t>(distance_->nearest(centroid).triangle)];
+        double half_thickness = medial_radius_[static_cast<std::size_t>(nearest[0])];
+        for (const int32_t v : nearest) half_thickness = std::min(half_thickness, medial_radius_[static_cast<std::size_t>(v)]);
+        return radius > half_thickness;
+      });
+      stats_.grid_split_diamonds = static_cast<int64_t>(grid.split_count());
+      result_.mesh = extract_bmt_mesh(grid);
+    }
+    stats_.grid_tets = static_cast<int64_t>(result_.mesh.tets.size());
+    stats_.grid_vertices = static_cast<int64_t>(result_.mesh.vertices.size());
+    spdlog::info("grid: {} tets, {} vertices", stats_.grid_tets, stats_.grid_vertices);
   }
 
   // The model M = the union of all regions: its boundary is every triangle with the exterior
   // on one side. Signed distances to it drive the d-mesh and the compression.
-  const BoundaryModel hull = outer_boundary(model);
-  std::optional<BoundaryDistance> hull_distance;
-  {
-    const StageClock clock(stats, "hull distance");
-    hull_distance.emplace(hull);
+  void hull_distances() {
+    hull_ = outer_boundary(model_);
+    const StageClock clock(stats_, "hull distance");
+    hull_distance_.emplace(hull_);
   }
-  const auto signed_distance = [&](const Vec3& p) {
-    const NearestResult nearest = hull_distance->nearest(p);
-    return nearest.region != 0 ? -nearest.distance : nearest.distance;
-  };
 
-  report(progress, "dmesh", 0.0);
-  DMesh dmesh;
-  {
-    const StageClock clock(stats, "dmesh");
-    dmesh = build_dmesh(result.mesh, signed_distance, options.dmesh);
+  DMesh build_dmesh_stage() {
+    const auto signed_distance = [&](const Vec3& p) {
+      const NearestResult nearest = hull_distance_->nearest(p);
+      return nearest.region != 0 ? -nearest.distance : nearest.distance;
+    };
+    report(progress_, "dmesh", 0.0);
+    DMesh dmesh;
+    {
+      const StageClock clock(stats_, "dmesh");
+      dmesh = build_dmesh(result_.mesh, signed_distance, options_.dmesh);
+    }
+    if (dmesh.mesh.tets.empty())
+      throw MeshingFailed(fmt::format("no grid vertex is enveloped by the model at level {}: refine (-l or -e)",
+                                      stats_.max_level));
+    stats_.dmesh = dmesh.stats;
+    spdlog::info("dmesh: {} tets, {} enveloped and {} marked vertices, {} passes", dmesh.stats.tets,
+                 dmesh.stats.enveloped, dmesh.stats.marked, dmesh.stats.passes);
+    return dmesh;
   }
-  if (dmesh.mesh.tets.empty())
-    throw MeshingFailed(fmt::format("no grid vertex is enveloped by the model at level {}: refine (-l or -e)",
-                                    stats.max_level));
-  stats.dmesh = dmesh.stats;
-  spdlog::info("dmesh: {} tets, {} enveloped and {} marked vertices, {} passes", dmesh.stats.tets,
-               dmesh.stats.enveloped, dmesh.stats.marked, dmesh.stats.passes);
 
   // Several regions: label the kept tets, mark the delimiting surfaces, aim at the interfaces.
-  const std::vector<int32_t> regions = region_ids(model);
-  stats.multi_region = regions.size() > 1;
-  std::optional<RegionTargets> targets;
-  if (stats.multi_region) {
-    const StageClock clock(stats, "regions");
+  void regions(DMesh& dmesh) {
+    const std::vector<int32_t> regions = region_ids(model_);
+    stats_.multi_region = regions.size() > 1;
+    if (!stats_.multi_region) return;
+    const StageClock clock(stats_, "regions");
     std::vector<std::unique_ptr<BoundaryDistance>> region_distance;
     if (regions.front() < 0 || regions.back() > 63)
       throw InvalidInput(fmt::format("{}: region ids must lie in [0, 63] for several regions (found {})",
-                                     model.source, regions.front() < 0 ? regions.front() : regions.back()));
+                                     model_.source, regions.front() < 0 ? regions.front() : regions.back()));
     for (const int32_t id : regions) {
       if (static_cast<std::size_t>(id) >= region_distance.size()) region_distance.resize(static_cast<std::size_t>(id) + 1);
-      region_distance[static_cast<std::size_t>(id)] = std::make_unique<BoundaryDistance>(region_boundary(model, id));
+      region_distance[static_cast<std::size_t>(id)] = std::make_unique<BoundaryDistance>(region_boundary(model_, id));
     }
     const RegionSampleFn sample = [&](const Vec3& p) {
-      const NearestResult r = distance->nearest(p);
+      const NearestResult r = distance_->nearest(p);
       return RegionSample{r.region, r.distance};
     };
     const RegionBoundaryDistanceFn to_region = [&](const Vec3& p, int32_t r) {
@@ -461,125 +485,123 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
       if (r <= 0 || slot >= region_distance.size() || !region_distance[slot]) return std::numeric_limits<double>::infinity();
       return region_distance[slot]->nearest(p).distance;
     };
-    RegionLabels labels = label_regions(dmesh, sample, to_region, options.dmesh);
-    stats.labels = labels.stats;
-    targets.emplace(model, *distance, labels.vertex_labels);
+    RegionLabels labels = label_regions(dmesh, sample, to_region, options_.dmesh);
+    stats_.labels = labels.stats;
+    targets_.emplace(model_, *distance_, labels.vertex_labels);
     for (std::size_t v = 0; v < dmesh.marked.size(); ++v) {
       if (!dmesh.marked[v]) continue;
-      switch (targets->kind(labels.vertex_labels[v])) {
-        case RegionTargets::Kind::interface: ++stats.interface_targets; break;
-        case RegionTargets::Kind::junction: ++stats.junction_targets; break;
-        case RegionTargets::Kind::junction_point: ++stats.junction_point_targets; break;
-        case RegionTargets::Kind::fallback: ++stats.target_fallbacks; break;
+      switch (targets_->kind(labels.vertex_labels[v])) {
+        case RegionTargets::Kind::interface: ++stats_.interface_targets; break;
+        case RegionTargets::Kind::junction: ++stats_.junction_targets; break;
+        case RegionTargets::Kind::junction_point: ++stats_.junction_point_targets; break;
+        case RegionTargets::Kind::fallback: ++stats_.target_fallbacks; break;
       }
     }
     spdlog::info("regions: {} tets labelled by centroid, {} interface and {} junction vertices, {} edges bisected, "
                  "{} tets relabelled and {} marks dropped (four marked), {} target fallbacks",
-                 stats.labels.centroid_labelled, stats.labels.interface_vertices, stats.labels.junction_vertices,
-                 stats.labels.edges_bisected, stats.labels.relabelled_four_marked, stats.labels.unmarked_four_marked, stats.target_fallbacks);
+                 stats_.labels.centroid_labelled, stats_.labels.interface_vertices, stats_.labels.junction_vertices,
+                 stats_.labels.edges_bisected, stats_.labels.relabelled_four_marked, stats_.labels.unmarked_four_marked,
+                 stats_.target_fallbacks);
   }
-  result.mesh = std::move(dmesh.mesh);
-  result.marked = dmesh.marked;
-  const auto finish_labels = [&] {
-    if (stats.multi_region) {
-      name_regions(result.mesh, model);
-    } else {
-      label_by_centroid(result.mesh, model, *distance);
+
+  // The mass-spring compression of result_.mesh onto the boundary.
+  void compress() {
+    report(progress_, "compress", 0.0);
+    {
+      const StageClock clock(stats_, "compress");
+      BoundaryQueryFn boundary = [&](int32_t, const Vec3& p) {
+        const NearestResult nearest = hull_distance_->nearest(p);
+        return BoundaryTarget{nearest.closest, nearest.region != 0 ? -nearest.distance : nearest.distance};
+      };
+      if (targets_) boundary = [&](int32_t v, const Vec3& p) { return (*targets_)(v, p); };
+      const auto compress_progress = [&](int, int arrived, int total) {
+        report(progress_, "compress", total > 0 ? static_cast<double>(arrived) / total : 1.0);
+      };
+      // d-mesh bisections may take a tet one level past the grid's finest.
+      int deepest = stats_.max_level;
+      for (const auto& [name, values] : result_.mesh.int_cell_data)
+        if (name == "level" && !values.empty()) deepest = std::max(deepest, *std::max_element(values.begin(), values.end()));
+      CompressParams cp = options_.compress;
+      if (stats_.multi_region && options_.multi_region_stall_steps > 0) cp.stall_steps = options_.multi_region_stall_steps;
+      const CompressResult compressed =
+          compress_to_boundary(result_.mesh, result_.marked, deepest, boundary, cp, compress_progress);
+      result_.mesh.vertices = compressed.positions;
+      result_.arrived = compressed.arrived;
+      stats_.compress_steps = compressed.steps;
+      stats_.marked = compressed.marked_count;
+      stats_.arrived = compressed.arrived_count;
+      stats_.stuck = compressed.stuck_count;
+      stats_.still_moving = compressed.moving_count;
+      stats_.compress_stalled = compressed.stalled;
+      stats_.max_distance_left = compressed.max_distance_left;
+      stats_.mean_distance_left = compressed.mean_distance_left;
+      stats_.min_height_ratio = compressed.min_height_ratio;
     }
-  };
-  if (options.stop_after == PipelineStage::dmesh) {
-    finish_labels();
-    report(progress, "dmesh", 1.0);
-    return result;
+    spdlog::info("compress: {} steps, {} of {} marked vertices arrived, {} halted (max distance left {:.3g})",
+                 stats_.compress_steps, stats_.arrived, stats_.marked, stats_.stuck + stats_.still_moving,
+                 stats_.max_distance_left);
+    report(progress_, "compress", 1.0);
   }
 
-  report(progress, "compress", 0.0);
-  {
-    const StageClock clock(stats, "compress");
-    BoundaryQueryFn boundary = [&](int32_t, const Vec3& p) {
-      const NearestResult nearest = hull_distance->nearest(p);
-      return BoundaryTarget{nearest.closest, nearest.region != 0 ? -nearest.distance : nearest.distance};
-    };
-    if (targets) boundary = [&](int32_t v, const Vec3& p) { return (*targets)(v, p); };
-    const auto compress_progress = [&](int, int arrived, int total) {
-      report(progress, "compress", total > 0 ? static_cast<double>(arrived) / total : 1.0);
-    };
-    // d-mesh bisections may take a tet one level past the grid's finest.
-    int deepest = stats.max_level;
-    for (const auto& [name, values] : result.mesh.int_cell_data)
-      if (name == "level" && !values.empty()) deepest = std::max(deepest, *std::max_element(values.begin(), values.end()));
-    CompressParams cp = options.compress;
-    if (stats.multi_region && options.multi_region_stall_steps > 0) cp.stall_steps = options.multi_region_stall_steps;
-    const CompressResult compressed = compress_to_boundary(result.mesh, dmesh.marked, deepest, boundary,
-                                                           cp, compress_progress);
-    result.mesh.vertices = compressed.positions;
-    result.arrived = compressed.arrived;
-    stats.compress_steps = compressed.steps;
-    stats.marked = compressed.marked_count;
-    stats.arrived = compressed.arrived_count;
-    stats.stuck = compressed.stuck_count;
-    stats.still_moving = compressed.moving_count;
-    stats.compress_stalled = compressed.stalled;
-    stats.max_distance_left = compressed.max_distance_left;
-    stats.mean_distance_left = compressed.mean_distance_left;
-    stats.min_height_ratio = compressed.min_height_ratio;
-  }
-  spdlog::info("compress: {} steps, {} of {} marked vertices arrived, {} halted (max distance left {:.3g})",
-               stats.compress_steps, stats.arrived, stats.marked, stats.stuck + stats.still_moving,
-               stats.max_distance_left);
-  report(progress, "compress", 1.0);
-
-  if (options.stop_after == PipelineStage::finish && options.finish) {
-    const StageClock clock(stats, "improve");
-    report(progress, "improve", 0.0);
-    // Roles: marked vertices stay on (or, when halted, go to) their target; the other
-    // vertices on the hull of the d-mesh (none, unless it reaches the grid's box) stay put.
+  // The roles and targets of the improvement stage: marked vertices stay on (or, when halted,
+  // go to) their target; the other vertices on the hull of the d-mesh (none, unless it reaches
+  // the grid's box) stay put.
+  ImproveConstraints improve_constraints() const {
     ImproveConstraints constraints;
-    const std::size_t n = result.mesh.vertices.size();
+    const std::size_t n = result_.mesh.vertices.size();
     constraints.role.assign(n, VertexRole::free);
     constraints.pending.assign(n, 0);
-    const std::vector<uint8_t> hull_vertex = hull_vertices(result.mesh);
+    const std::vector<uint8_t> hull_vertex = hull_vertices(result_.mesh);
     for (std::size_t v = 0; v < n; ++v) {
-      if (result.marked[v]) {
-        constraints.role[v] = targets ? targets->role(static_cast<int32_t>(v)) : VertexRole::surface;
-        constraints.pending[v] = result.arrived[v] ? 0 : 1;
+      if (result_.marked[v]) {
+        constraints.role[v] = targets_ ? targets_->role(static_cast<int32_t>(v)) : VertexRole::surface;
+        constraints.pending[v] = result_.arrived[v] ? 0 : 1;
       } else if (hull_vertex[v]) {
         constraints.role[v] = VertexRole::fixed;
-      } else if (targets && targets->between_labels(static_cast<int32_t>(v))) {
+      } else if (targets_ && targets_->between_labels(static_cast<int32_t>(v))) {
         // Its mark dropped by the labelling (it stayed put): placed on its target if the star allows.
-        constraints.role[v] = targets->role(static_cast<int32_t>(v));
+        constraints.role[v] = targets_->role(static_cast<int32_t>(v));
         constraints.pending[v] = 1;
       }
     }
-    constraints.target = [&](int32_t, const Vec3& p) {
-      const NearestResult nearest = hull_distance->closest(p);
-      const Triangle& t = hull.triangles[static_cast<std::size_t>(nearest.triangle)];
-      const auto& x = hull.vertices;
+    constraints.target = [this](int32_t, const Vec3& p) {
+      const NearestResult nearest = hull_distance_->closest(p);
+      const Triangle& t = hull_.triangles[static_cast<std::size_t>(nearest.triangle)];
+      const auto& x = hull_.vertices;
       return ConstraintPoint{nearest.closest,
                              normalized(triangle_area_vector(x[static_cast<std::size_t>(t[0])], x[static_cast<std::size_t>(t[1])],
                                                              x[static_cast<std::size_t>(t[2])]))};
     };
-    if (targets) constraints.target = [&](int32_t v, const Vec3& p) { return targets->constraint(v, p); };
-    ImproveParams params = options.improve;
-    if (stats.multi_region) {
-      params.last_pending_floor_deg = std::min(params.last_pending_floor_deg, options.multi_region_last_pending_floor_deg);
-      constraints.label_volume = region_volumes(model);
-    }
-    const ImproveResult improved = improve_mesh(result.mesh, constraints, params);
+    if (targets_) constraints.target = [this](int32_t v, const Vec3& p) { return targets_->constraint(v, p); };
+    if (stats_.multi_region) constraints.label_volume = region_volumes(model_);
+    return constraints;
+  }
+
+  // The improvement stage on result_.mesh; inserted vertices join the flags, contracted ones
+  // leave the mesh.
+  void improve() {
+    const StageClock clock(stats_, "improve");
+    report(progress_, "improve", 0.0);
+    const ImproveConstraints constraints = improve_constraints();
+    ImproveParams params = options_.improve;
+    if (stats_.multi_region)
+      params.last_pending_floor_deg = std::min(params.last_pending_floor_deg, options_.multi_region_last_pending_floor_deg);
+    const std::size_t n = result_.mesh.vertices.size();
+    const ImproveResult improved = improve_mesh(result_.mesh, constraints, params);
     if (improved.stats.invalid_after > 0)
       throw MeshingFailed(fmt::format("the improvement stage left {} tets that are not positively oriented",
                                       improved.stats.invalid_after));
-    for (std::size_t v = 0; v < n; ++v) result.arrived[v] = result.marked[v] && !improved.pending_left[v] ? 1 : 0;
+    for (std::size_t v = 0; v < n; ++v) result_.arrived[v] = result_.marked[v] && !improved.pending_left[v] ? 1 : 0;
     // Inserted vertices: on their target when constrained.
-    for (std::size_t v = n; v < result.mesh.vertices.size(); ++v) {
+    for (std::size_t v = n; v < result_.mesh.vertices.size(); ++v) {
       const uint8_t on_target = improved.roles[v] != VertexRole::free ? 1 : 0;
-      result.marked.push_back(on_target);
-      result.arrived.push_back(on_target);
+      result_.marked.push_back(on_target);
+      result_.arrived.push_back(on_target);
     }
-    drop_vertices(improved.contracted, result);
-    stats.improved = true;
-    stats.improve_target_deg = options.improve.target_quality_deg;
-    stats.improve = improved.stats;
+    drop_vertices(improved.contracted, result_);
+    stats_.improved = true;
+    stats_.improve_target_deg = options_.improve.target_quality_deg;
+    stats_.improve = improved.stats;
     const ImproveStats& s = improved.stats;
     int64_t removals = 0;
     for (const int64_t count : s.edge_removals) removals += count;
@@ -587,12 +609,37 @@ PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& optio
     spdlog::info("improve: dihedral {:.2f}..{:.2f} -> {:.2f}..{:.2f} deg, {} tets below target -> {}, {} edge removals, "
                  "{} 2-3 flips, {} smoothing moves, {} contracted, {} of {} halted placed, {} rounds",
                  s.min_dihedral_before_deg, s.max_dihedral_before_deg, s.min_dihedral_after_deg, s.max_dihedral_after_deg,
-                 s.worklist_before, s.worklist_after, removals, s.flips_23, s.smoothing_moves, s.edge_contractions, s.pending_placed, s.pending,
-                 s.rounds);
-    report(progress, "improve", 1.0);
+                 s.worklist_before, s.worklist_after, removals, s.flips_23, s.smoothing_moves, s.edge_contractions,
+                 s.pending_placed, s.pending, s.rounds);
+    report(progress_, "improve", 1.0);
   }
-  finish_labels();
-  return result;
+
+  void finish_labels() {
+    if (stats_.multi_region) {
+      name_regions(result_.mesh, model_);
+    } else {
+      label_by_centroid(result_.mesh, model_, *distance_);
+    }
+  }
+
+  const BoundaryModel& model_;
+  const MeshOptions& options_;
+  const ProgressFn& progress_;
+  PipelineResult result_;
+  PipelineStats& stats_;
+  Box3 box_;
+  BmtParams grid_params_;
+  std::vector<double> medial_radius_;
+  std::optional<BoundaryDistance> distance_;
+  BoundaryModel hull_;
+  std::optional<BoundaryDistance> hull_distance_;
+  std::optional<RegionTargets> targets_;
+};
+
+}  // namespace
+
+PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& options, const ProgressFn& progress) {
+  return PipelineRun(model, options, progress).run();
 }
 
 }  // namespace tetpress
