@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <tbb/parallel_sort.h>
+
 #include "distance/box_overlap.hpp"
 #include "distance/bvh.hpp"
 #include "distance/model_check.hpp"
@@ -127,7 +129,7 @@ struct BoundaryDistance::Impl {
         slots[3 * t + k] = {key, static_cast<int32_t>(3 * t + k)};
       }
     }
-    std::sort(slots.begin(), slots.end());
+    tbb::parallel_sort(slots.begin(), slots.end());  // a total order (slots differ): the same result
     triangle_edge.assign(3 * n, -1);
     edge_offsets.clear();
     edge_normals.clear();

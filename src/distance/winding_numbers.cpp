@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <tbb/parallel_for.h>
+
 #include "distance/bvh.hpp"
 #include "distance/model_check.hpp"
 #include "tetpress/distance.hpp"
@@ -61,7 +63,9 @@ WindingNumbers::WindingNumbers(const BoundaryModel& model, const WindingParams& 
   m.radius.resize(nn);
   m.dipole.assign(nn * static_cast<std::size_t>(m.slots), Vec3{});
   m.moment.assign(nn * static_cast<std::size_t>(m.slots), std::array<double, 9>{});
-  for (std::size_t k = 0; k < nn; ++k) {
+  // Each node sums its own triangles into its own slots: nodes in parallel, the same bits for
+  // any thread count.
+  tbb::parallel_for(std::size_t{0}, nn, [&](std::size_t k) {
     const auto& node = bvh.nodes[k];
     m.first_child[k] = node.first_child;
     m.begin[k] = node.begin;
@@ -97,7 +101,7 @@ WindingNumbers::WindingNumbers(const BoundaryModel& model, const WindingParams& 
     }
     m.center[k] = ctr;
     m.radius[k] = std::sqrt(r2);
-  }
+  });
 }
 
 WindingNumbers::~WindingNumbers() = default;
