@@ -22,12 +22,13 @@ struct ContractionPlan {
   std::vector<std::array<int32_t, 3>> old_hull;  // every hull face of `gone` (to undo the plan)
 };
 
-// Plans the contraction of `gone` into `kept` (an edge of the mesh; neither pending, `gone` not
-// fixed). The surfaces through `gone` must pass through `kept`: the labels of gone's tets are
-// among kept's, gone on the hull only if kept is, and when gone lies on a surface (a hull or
-// interface face) the edge is a surface edge, kept lies on gone's target (within 1e-6 of the
-// edge length) and kept is a surface, curve or fixed vertex (curve or fixed when gone is a
-// curve vertex). The result must be a mesh: every added tet valid (positive), and the link of
+// Plans the contraction of `gone` into `kept` (an edge of the mesh; `gone` not fixed, either
+// may be pending: gone vanishes, kept keeps heading for its target). The surfaces through `gone`
+// must pass through `kept`: the labels of gone's tets are among kept's, gone on the hull only if
+// kept is, and when gone lies on a surface (a hull or interface face) the edge is a surface
+// edge, kept (a pending kept: its target point) lies on gone's target within 1e-6 of the edge
+// length, and kept is a surface, curve or fixed vertex (curve or fixed when gone is a curve
+// vertex). The result must be a mesh: every added tet valid (positive), and the link of
 // `kept` afterwards a sphere (interior) or a disk (hull), which is the link condition here.
 // Returns false when any of this fails.
 bool plan_edge_contraction(const TetTopology& topology, const std::vector<Vec3>& x, const std::vector<VertexRole>& roles,
