@@ -350,6 +350,53 @@ int64_t Schedule::flip_worklist() {
   return flips;
 }
 
+std::vector<int32_t> Schedule::stars_of(const std::vector<int32_t>& vertices) const {
+  std::vector<int32_t> region, star;
+  for (const int32_t u : vertices) {
+    topology_.star(u, star);
+    region.insert(region.end(), star.begin(), star.end());
+  }
+  sort_unique(region);
+  return region;
+}
+
+double Schedule::lowest_quality(const std::vector<int32_t>& slots, bool stored) const {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const int32_t r : slots) lowest = std::min(lowest, stored ? quality_[at(r)] : quality_of_slot(r));
+  return lowest;
+}
+
+std::vector<std::pair<int32_t, Vec3>> Schedule::smooth_edit(int32_t centre, const std::vector<int32_t>& around) {
+  const SmoothingWorld world{topology_, positions_, roles_, pending_, target_};
+  SmoothingScratch scratch;
+  std::vector<int32_t> star;
+  std::vector<std::pair<int32_t, Vec3>> moved;
+  const auto smooth = [&](int32_t v) {
+    if (roles_[at(v)] == VertexRole::fixed) return;
+    topology_.star(v, star);
+    const Vec3 old = positions_[at(v)];
+    if (smooth_vertex(world, {v, roles_[at(v)], pending_[at(v)] != 0}, star, smoothing_, scratch).moves > 0)
+      moved.emplace_back(v, old);
+  };
+  smooth(centre);
+  for (const int32_t u : around) smooth(u);
+  smooth(centre);
+  return moved;
+}
+
+void Schedule::keep_edit(const std::vector<int32_t>& region, const std::vector<int32_t>& around) {
+  ++clock_;
+  for (const int32_t r : region) {
+    refresh(r);
+    touched_.push_back(r);
+  }
+  std::vector<int32_t> star;
+  for (const int32_t u : around) {
+    topology_.star(u, star);
+    stamp_star(star, clock_);
+  }
+}
+
 bool Schedule::try_insertion(int32_t t) {
   // Edges longest first.
   const Tet tet = topology_.tet(t);
@@ -359,11 +406,8 @@ bool Schedule::try_insertion(int32_t t) {
     edges[static_cast<std::size_t>(e)] = {-squared_norm(positions_[at(tet[at(w[0])])] - positions_[at(tet[at(w[1])])]), e};
   }
   std::sort(edges.begin(), edges.end());
-  const SmoothingWorld world{topology_, positions_, roles_, pending_, target_};
   EdgeRing ring;
   SplitPlan plan;
-  SmoothingScratch scratch;
-  std::vector<int32_t> star, region_before, region_after;
   for (const auto& [length, e] : edges) {
     const auto& w = kEdgeWings[static_cast<std::size_t>(e)];
     const int32_t a = tet[at(w[0])], b = tet[at(w[1])];
@@ -377,14 +421,7 @@ bool Schedule::try_insertion(int32_t t) {
     for (const int32_t r : plan.removed)
       for (const int32_t u : topology_.tet(r)) around.push_back(u);
     sort_unique(around);
-    region_before.clear();
-    for (const int32_t u : around) {
-      topology_.star(u, star);
-      region_before.insert(region_before.end(), star.begin(), star.end());
-    }
-    sort_unique(region_before);
-    double before = std::numeric_limits<double>::infinity();
-    for (const int32_t r : region_before) before = std::min(before, quality_[at(r)]);
+    const double before = lowest_quality(stars_of(around), true);
     std::vector<Tet> old_tets;
     std::vector<int32_t> old_labels;
     for (const int32_t r : plan.removed) {
@@ -401,36 +438,11 @@ bool Schedule::try_insertion(int32_t t) {
     vertex_changed_.push_back(clock_);
     vertex_tried_.push_back(0);
     const std::vector<int32_t> slots = topology_.replace(plan.removed, plan.added, plan.labels, plan.new_hull);
-    std::vector<std::pair<int32_t, Vec3>> moved;  // vertex, old position
-    auto smooth = [&](int32_t v) {
-      if (roles_[at(v)] == VertexRole::fixed) return;
-      topology_.star(v, star);
-      const Vec3 old = positions_[at(v)];
-      if (smooth_vertex(world, {v, roles_[at(v)], pending_[at(v)] != 0}, star, smoothing_, scratch).moves > 0)
-        moved.emplace_back(v, old);
-    };
-    smooth(m);
-    for (const int32_t u : around) smooth(u);
-    smooth(m);
+    const std::vector<std::pair<int32_t, Vec3>> moved = smooth_edit(m, around);
     around.push_back(m);
-    region_after.clear();
-    for (const int32_t u : around) {
-      topology_.star(u, star);
-      region_after.insert(region_after.end(), star.begin(), star.end());
-    }
-    sort_unique(region_after);
-    double after = std::numeric_limits<double>::infinity();
-    for (const int32_t r : region_after) after = std::min(after, quality_of_slot(r));
-    if (after > before + params_.min_improvement_deg) {
-      ++clock_;
-      for (const int32_t r : region_after) {
-        refresh(r);
-        touched_.push_back(r);
-      }
-      for (const int32_t u : around) {
-        topology_.star(u, star);
-        stamp_star(star, clock_);
-      }
+    const std::vector<int32_t> region_after = stars_of(around);
+    if (lowest_quality(region_after, false) > before + params_.min_improvement_deg) {
+      keep_edit(region_after, around);
       for (const int32_t n : slots) tet_tried_[at(n)] = 0;
       ++stats_.edge_splits[plan.role == VertexRole::free ? 0 : 1];
       return true;
@@ -471,10 +483,7 @@ bool Schedule::try_contraction(int32_t t) {
     edges[static_cast<std::size_t>(e)] = {squared_norm(positions_[at(tet[at(w[0])])] - positions_[at(tet[at(w[1])])]), e};
   }
   std::sort(edges.begin(), edges.end());
-  const SmoothingWorld world{topology_, positions_, roles_, pending_, target_};
   ContractionPlan plan;
-  SmoothingScratch scratch;
-  std::vector<int32_t> star, region_before, region_after;
   for (const auto& [length, e] : edges) {
     const auto& w = kEdgeWings[static_cast<std::size_t>(e)];
     for (const auto& [gone, kept] : {std::pair{tet[at(w[0])], tet[at(w[1])]}, std::pair{tet[at(w[1])], tet[at(w[0])]}}) {
@@ -484,14 +493,7 @@ bool Schedule::try_contraction(int32_t t) {
       for (const int32_t r : plan.removed)
         for (const int32_t u : topology_.tet(r)) around.push_back(u);
       sort_unique(around);
-      region_before.clear();
-      for (const int32_t u : around) {
-        topology_.star(u, star);
-        region_before.insert(region_before.end(), star.begin(), star.end());
-      }
-      sort_unique(region_before);
-      double before = std::numeric_limits<double>::infinity();
-      for (const int32_t r : region_before) before = std::min(before, quality_[at(r)]);
+      const double before = lowest_quality(stars_of(around), true);
       // Hopeless before smoothing: a merged tet far below the worst quality around. Measured on
       // saltdome -l 12: below 0.2 of it, 653 of 2443 undone tries and 13 of 557 kept ones.
       double merged = std::numeric_limits<double>::infinity();
@@ -509,37 +511,12 @@ bool Schedule::try_contraction(int32_t t) {
       }
       const std::vector<int32_t> slots = topology_.replace(plan.removed, plan.added, plan.labels, plan.new_hull, gone);
       around.erase(std::find(around.begin(), around.end(), gone));
-      std::vector<std::pair<int32_t, Vec3>> moved;  // vertex, old position
-      auto smooth = [&](int32_t v) {
-        if (roles_[at(v)] == VertexRole::fixed) return;
-        topology_.star(v, star);
-        const Vec3 old = positions_[at(v)];
-        if (smooth_vertex(world, {v, roles_[at(v)], pending_[at(v)] != 0}, star, smoothing_, scratch).moves > 0)
-          moved.emplace_back(v, old);
-      };
-      smooth(kept);
-      for (const int32_t u : around) smooth(u);
-      smooth(kept);
-      region_after.clear();
-      for (const int32_t u : around) {
-        topology_.star(u, star);
-        region_after.insert(region_after.end(), star.begin(), star.end());
-      }
-      sort_unique(region_after);
-      double after = std::numeric_limits<double>::infinity();
-      for (const int32_t r : region_after) after = std::min(after, quality_of_slot(r));
-      if (after > before + params_.min_improvement_deg) {
+      const std::vector<std::pair<int32_t, Vec3>> moved = smooth_edit(kept, around);
+      const std::vector<int32_t> region_after = stars_of(around);
+      if (lowest_quality(region_after, false) > before + params_.min_improvement_deg) {
         contracted_[at(gone)] = 1;
         pending_[at(gone)] = 0;  // gone, not short of its target
-        ++clock_;
-        for (const int32_t r : region_after) {
-          refresh(r);
-          touched_.push_back(r);
-        }
-        for (const int32_t u : around) {
-          topology_.star(u, star);
-          stamp_star(star, clock_);
-        }
+        keep_edit(region_after, around);
         for (const int32_t n : slots) tet_tried_[at(n)] = contraction_tried_[at(n)] = 0;
         ++stats_.edge_contractions;
         return true;

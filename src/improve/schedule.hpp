@@ -48,6 +48,15 @@ class Schedule {
   // otherwise. Returns whether it kept one.
   bool try_contraction(int32_t t);
   int64_t contract_worklist();  // try_contraction for the worklist tets below insertion_below_deg
+  // The pieces of a tried local edit (insertion, contraction): the tets around some vertices
+  // (sorted slots), their lowest quality (stored, or computed from the positions now), the
+  // smoothing of the edit's centre and its neighbours (centre, each of `around`, centre again;
+  // returns the moved vertices with their old positions, to undo), and the bookkeeping of a
+  // kept edit (qualities refreshed, the tets touched, the stars of `around` stamped).
+  std::vector<int32_t> stars_of(const std::vector<int32_t>& vertices) const;
+  double lowest_quality(const std::vector<int32_t>& slots, bool stored) const;
+  std::vector<std::pair<int32_t, Vec3>> smooth_edit(int32_t centre, const std::vector<int32_t>& around);
+  void keep_edit(const std::vector<int32_t>& region, const std::vector<int32_t>& around);
   // A tet whose four vertices all lie on junction curves or points sits where three or more
   // regions meet: it may take the label of a face neighbour when that lets a flip improve it
   // (its faces keep their vertices on the curves). Returns whether it did.
