@@ -3,10 +3,10 @@
 #include "improve/contraction.hpp"
 
 #include <algorithm>
-#include <numeric>
 #include <utility>
 
 #include "improve/tet_quality.hpp"
+#include "tetpress/union_find.hpp"
 
 namespace tetpress::improve_detail {
 namespace {
@@ -46,22 +46,13 @@ StarFacts facts_of(const TetTopology& topology, int32_t v, const std::vector<int
     const Tet& k = topology.tet(t);
     for (int i = 0; i < 4; ++i) {
       if (k[static_cast<std::size_t>(i)] == v) continue;  // the face opposite v does not contain it
-      const int32_t n = topology.neighbour(t, i);
-      if (n == kNoTet) f.hull = true;
-      if (n == kNoTet || topology.label(n) != topology.label(t)) f.surface = true;
+      if (topology.neighbour(t, i) == kNoTet) f.hull = true;
+      if (!topology.interior_face(t, i)) f.surface = true;
     }
   }
   std::sort(f.labels.begin(), f.labels.end());
   f.labels.erase(std::unique(f.labels.begin(), f.labels.end()), f.labels.end());
   return f;
-}
-
-int32_t find_root(std::vector<int32_t>& parent, int32_t i) {
-  while (parent[at(i)] != i) {
-    parent[at(i)] = parent[at(parent[at(i)])];
-    i = parent[at(i)];
-  }
-  return i;
 }
 
 }  // namespace
@@ -92,14 +83,12 @@ bool sphere_or_disk(const std::vector<std::array<int32_t, 3>>& triangles) {
   const auto euler = static_cast<int64_t>(vertices.size()) - static_cast<int64_t>(distinct.size()) +
                      static_cast<int64_t>(triangles.size());
   if (euler != (boundary ? 1 : 2)) return false;
-  std::vector<int32_t> parent(vertices.size());
-  std::iota(parent.begin(), parent.end(), 0);
   const auto index = [&](int32_t v) {
     return static_cast<int32_t>(std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin());
   };
-  for (const auto& [a, b] : distinct) parent[at(find_root(parent, index(a)))] = find_root(parent, index(b));
-  for (std::size_t i = 0; i < vertices.size(); ++i)
-    if (find_root(parent, static_cast<int32_t>(i)) != find_root(parent, 0)) return false;
+  UnionFind connected(vertices.size());
+  for (const auto& [a, b] : distinct) connected.unite(index(a), index(b));
+  if (!connected.one_set()) return false;
   // Every vertex a manifold point: the edges opposite it in its triangles form one path or
   // cycle (degrees are at most 2 since no edge has three triangles), not two fans that meet
   // only there.
@@ -119,11 +108,9 @@ bool sphere_or_disk(const std::vector<std::array<int32_t, 3>>& triangles) {
     const auto local = [&](int32_t v) {
       return static_cast<int32_t>(std::lower_bound(around.begin(), around.end(), v) - around.begin());
     };
-    std::vector<int32_t> fan(around.size());
-    std::iota(fan.begin(), fan.end(), 0);
-    for (const auto& [a, b] : opposite) fan[at(find_root(fan, local(a)))] = find_root(fan, local(b));
-    for (std::size_t i = 0; i < around.size(); ++i)
-      if (find_root(fan, static_cast<int32_t>(i)) != find_root(fan, 0)) return false;
+    UnionFind fan(around.size());
+    for (const auto& [a, b] : opposite) fan.unite(local(a), local(b));
+    if (!fan.one_set()) return false;
   }
   return true;
 }

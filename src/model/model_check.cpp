@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <numeric>
 #include <unordered_map>
 
 #include <fmt/format.h>
 
 #include "tetpress/errors.hpp"
+#include "tetpress/union_find.hpp"
 
 namespace tetpress {
 namespace {
@@ -53,20 +53,6 @@ int orientation_in(const RegionPair& pair, int32_t region) {
   if (pair.to == region) return -1;
   return 0;
 }
-
-struct UnionFind {
-  std::vector<int32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int32_t find(int32_t x) {
-    while (parent[idx(x)] != x) x = parent[idx(x)] = parent[idx(parent[idx(x)])];
-    return x;
-  }
-  void unite(int32_t a, int32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[idx(std::max(a, b))] = std::min(a, b);
-  }
-};
 
 void require_valid_indices_and_pairs(const BoundaryModel& model) {
   const auto vertex_count = static_cast<int64_t>(model.vertices.size());
@@ -158,9 +144,7 @@ std::vector<std::vector<int32_t>> pinched_vertices_per_region(const BoundaryMode
           if (shared >= 2) components.unite(static_cast<int32_t>(i), static_cast<int32_t>(j));
         }
       }
-      bool one_fan = true;
-      for (std::size_t i = 0; i < fan.size(); ++i) one_fan = one_fan && components.find(static_cast<int32_t>(i)) == 0;
-      if (!one_fan) pinched[r].push_back(static_cast<int32_t>(v));
+      if (!components.one_set()) pinched[r].push_back(static_cast<int32_t>(v));
     }
   }
   return pinched;
