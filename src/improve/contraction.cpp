@@ -11,20 +11,9 @@
 namespace tetpress::improve_detail {
 namespace {
 
-using Face = std::array<int32_t, 3>;
-
 std::size_t at(int32_t v) { return static_cast<std::size_t>(v); }
 
 bool contains(const Tet& t, int32_t v) { return std::find(t.begin(), t.end(), v) != t.end(); }
-
-// The three corners of t other than corner i.
-Face face_without(const Tet& t, int i) {
-  Face f{};
-  int m = 0;
-  for (int k = 0; k < 4; ++k)
-    if (k != i) f[static_cast<std::size_t>(m++)] = t[static_cast<std::size_t>(k)];
-  return f;
-}
 
 Face sorted(Face f) {
   std::sort(f.begin(), f.end());
@@ -151,10 +140,10 @@ bool plan_edge_contraction(const TetTopology& topology, const std::vector<Vec3>&
     const Tet& old = topology.tet(t);
     for (int i = 0; i < 4; ++i)
       if (old[static_cast<std::size_t>(i)] != gone && topology.neighbour(t, i) == kNoTet) {
-        const Face f = sorted(face_without(old, i));
+        const Face f = face_of(old, i);
         plan.old_hull.push_back(f);
         if (!contains(old, kept)) {
-          Face moved = face_without(old, i);
+          Face moved = f;
           std::replace(moved.begin(), moved.end(), gone, kept);
           plan.new_hull.push_back(sorted(moved));
         }
@@ -173,10 +162,10 @@ bool plan_edge_contraction(const TetTopology& topology, const std::vector<Vec3>&
   for (const int32_t t : kept_star) {
     if (contains(topology.tet(t), gone)) continue;
     const Tet& s = topology.tet(t);
-    link.push_back(face_without(s, static_cast<int>(std::find(s.begin(), s.end(), kept) - s.begin())));
+    link.push_back(face_of(s, static_cast<int>(std::find(s.begin(), s.end(), kept) - s.begin())));
   }
   for (const Tet& s : plan.added)
-    link.push_back(face_without(s, static_cast<int>(std::find(s.begin(), s.end(), kept) - s.begin())));
+    link.push_back(face_of(s, static_cast<int>(std::find(s.begin(), s.end(), kept) - s.begin())));
   return sphere_or_disk(link);
 }
 

@@ -13,9 +13,6 @@
 #include "tetpress/errors.hpp"
 
 namespace tetpress::improve_detail {
-namespace {
-
-using Face = std::array<int32_t, 3>;
 
 Face face_of(const Tet& t, int i) {
   Face f{};
@@ -25,6 +22,8 @@ Face face_of(const Tet& t, int i) {
   std::sort(f.begin(), f.end());
   return f;
 }
+
+namespace {
 
 struct FaceRecord {
   Face face;

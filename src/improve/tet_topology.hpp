@@ -13,6 +13,10 @@ namespace tetpress::improve_detail {
 
 constexpr int32_t kNoTet = -1;
 
+using Face = std::array<int32_t, 3>;
+// The face of t opposite its corner i, as a sorted vertex triple.
+Face face_of(const Tet& t, int i);
+
 // How the tets around an edge close up.
 enum class RingKind : uint8_t {
   closed,     // a closed ring of tets of one label: the edge may be removed
