@@ -563,6 +563,27 @@ void Schedule::rebuild_worklist(const std::vector<int32_t>& touched) {
   worklist_ = std::move(next);
 }
 
+void Schedule::smoothing_step(ImproveRound& round) {
+  if (!params_.smoothing) return;
+  const Stopwatch watch(stats_.smoothing_seconds);
+  round.smoothing_moves += smooth_worklist();
+  rebuild_worklist(touched_);
+}
+
+void Schedule::flip_step(ImproveRound& round) {
+  if (!params_.flips) return;
+  const Stopwatch watch(stats_.flip_seconds);
+  round.flips += flip_worklist();
+  rebuild_worklist(touched_);
+}
+
+void Schedule::close_round(ImproveRound& round) {
+  round.worklist = static_cast<int64_t>(worklist_.size());
+  round.min_quality = params_.target_quality_deg;
+  for (const int32_t t : worklist_) round.min_quality = std::min(round.min_quality, quality_[at(t)]);
+  stats_.history.push_back(round);
+}
+
 int Schedule::run() {
   int rounds = 0;
   double best_min = -std::numeric_limits<double>::infinity();
@@ -576,29 +597,14 @@ int Schedule::run() {
       round.placed = place_pending_vertices(params_.pending_floor_deg);
     }
     rebuild_worklist(touched_);
-    const auto smooth = [&] {
-      if (!params_.smoothing) return;
-      const Stopwatch watch(stats_.smoothing_seconds);
-      round.smoothing_moves += smooth_worklist();
-      rebuild_worklist(touched_);
-    };
-    const auto flip = [&] {
-      if (!params_.flips) return;
-      const Stopwatch watch(stats_.flip_seconds);
-      round.flips += flip_worklist();
-      rebuild_worklist(touched_);
-    };
     if (rounds < params_.flips_first_rounds) {
-      flip();
-      smooth();
+      flip_step(round);
+      smoothing_step(round);
     } else {
-      smooth();
-      flip();
+      smoothing_step(round);
+      flip_step(round);
     }
-    round.worklist = static_cast<int64_t>(worklist_.size());
-    round.min_quality = params_.target_quality_deg;
-    for (const int32_t t : worklist_) round.min_quality = std::min(round.min_quality, quality_[at(t)]);
-    stats_.history.push_back(round);
+    close_round(round);
     if (round.placed + round.smoothing_moves + round.flips == 0) break;
     // Stop when neither the worst quality nor the worklist has improved for a while.
     const bool better = round.min_quality > best_min + params_.stall_quality_deg || round.worklist < best_worklist;
@@ -626,20 +632,9 @@ int Schedule::run() {
       }
       if (round.placed == 0) break;
       rebuild_worklist(touched_);
-      if (params_.smoothing) {
-        const Stopwatch watch(stats_.smoothing_seconds);
-        round.smoothing_moves = smooth_worklist();
-        rebuild_worklist(touched_);
-      }
-      if (params_.flips) {
-        const Stopwatch watch(stats_.flip_seconds);
-        round.flips = flip_worklist();
-        rebuild_worklist(touched_);
-      }
-      round.worklist = static_cast<int64_t>(worklist_.size());
-      round.min_quality = params_.target_quality_deg;
-      for (const int32_t t : worklist_) round.min_quality = std::min(round.min_quality, quality_[at(t)]);
-      stats_.history.push_back(round);
+      smoothing_step(round);
+      flip_step(round);
+      close_round(round);
       ++rounds;
     }
   }
@@ -655,20 +650,9 @@ int Schedule::run() {
       }
       if (round.flips == 0) break;
       rebuild_worklist(touched_);
-      if (params_.smoothing) {
-        const Stopwatch watch(stats_.smoothing_seconds);
-        round.smoothing_moves = smooth_worklist();
-        rebuild_worklist(touched_);
-      }
-      {
-        const Stopwatch watch(stats_.flip_seconds);
-        round.flips += flip_worklist();
-        rebuild_worklist(touched_);
-      }
-      round.worklist = static_cast<int64_t>(worklist_.size());
-      round.min_quality = params_.target_quality_deg;
-      for (const int32_t t : worklist_) round.min_quality = std::min(round.min_quality, quality_[at(t)]);
-      stats_.history.push_back(round);
+      smoothing_step(round);
+      flip_step(round);  // params_.flips holds here
+      close_round(round);
       ++rounds;
     }
   }

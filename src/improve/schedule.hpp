@@ -39,6 +39,11 @@ class Schedule {
   // of them without label volumes); empty when none.
   std::vector<uint8_t> late_placement_vertices() const;
   int64_t smooth_worklist();
+  // The steps of a round, each counted into `round` (smoothing and flips when enabled, the
+  // worklist rebuilt after each), and its close: the worklist's size and lowest quality recorded.
+  void smoothing_step(ImproveRound& round);
+  void flip_step(ImproveRound& round);
+  void close_round(ImproveRound& round);
   int64_t flip_worklist();
   // Splits an edge of t where that, with the new vertex and its neighbours smoothed, raises the
   // worst quality around it; undone otherwise. Returns whether it kept one.
