@@ -97,6 +97,12 @@ void Schedule::refresh(int32_t t) {
   quality_[at(t)] = quality_of_slot(t);
 }
 
+uint64_t Schedule::last_change(int32_t t) const {
+  uint64_t changed = 0;
+  for (const int32_t v : topology_.tet(t)) changed = std::max(changed, vertex_changed_[at(v)]);
+  return changed;
+}
+
 void Schedule::stamp_star(const std::vector<int32_t>& star, uint64_t tick) {
   for (const int32_t t : star)
     for (const int32_t u : topology_.tet(t)) vertex_changed_[at(u)] = std::max(vertex_changed_[at(u)], tick);
@@ -329,9 +335,7 @@ int64_t Schedule::flip_worklist() {
   if (tet_tried_.size() < topology_.slot_count()) tet_tried_.resize(topology_.slot_count(), 0);
   for (const auto& [q0, t] : ranked) {
     if (!topology_.alive(t) || quality_[at(t)] != q0) continue;  // removed or changed by an earlier flip
-    uint64_t changed = 0;
-    for (const int32_t v : topology_.tet(t)) changed = std::max(changed, vertex_changed_[at(v)]);
-    if (changed <= tet_tried_[at(t)]) continue;  // nothing around it changed since its last try
+    if (last_change(t) <= tet_tried_[at(t)]) continue;  // nothing around it changed since its last try
     tet_tried_[at(t)] = clock_;
     ++stats_.flip_attempts;
     const FlipPlan best = best_flip(t, scratch);
@@ -543,9 +547,7 @@ int64_t Schedule::contract_worklist() {
   if (contraction_tried_.size() < topology_.slot_count()) contraction_tried_.resize(topology_.slot_count(), 0);
   for (const auto& [q0, t] : ranked) {
     if (!topology_.alive(t) || quality_[at(t)] != q0) continue;  // removed or changed by an earlier edit
-    uint64_t changed = 0;
-    for (const int32_t v : topology_.tet(t)) changed = std::max(changed, vertex_changed_[at(v)]);
-    if (changed <= contraction_tried_[at(t)]) continue;  // nothing around it changed since its last try
+    if (last_change(t) <= contraction_tried_[at(t)]) continue;  // nothing around it changed since its last try
     contraction_tried_[at(t)] = clock_;
     if (try_contraction(t)) ++contractions;
   }

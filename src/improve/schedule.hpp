@@ -108,6 +108,7 @@ class Schedule {
   std::vector<uint64_t> tet_tried_;     // per slot: tick of its last flip attempt (0: never)
   std::vector<uint64_t> contraction_tried_;  // per slot: tick of its last contraction attempt
   void stamp_star(const std::vector<int32_t>& star, uint64_t tick);
+  uint64_t last_change(int32_t t) const;  // the latest stamp of t's vertices
 };
 
 }  // namespace tetpress::improve_detail
