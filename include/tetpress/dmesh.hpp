@@ -90,6 +90,10 @@ struct DMeshParams {
   double flatten_limit = 0.4;
   double anchor_depth = 0.8;
   int settle_rounds = 8;
+  // The grid tiles the bounding box of its vertices (a BMT grid does): its boundary vertices
+  // are then those on that box, found by their coordinates instead of from the faces (0.4 s
+  // on a 2.7M-tet grid). False: from the faces, which also checks that no face has three tets.
+  bool grid_is_box = false;
 };
 
 // What one evaluation of the d-mesh found (evaluation 0 is on the input grid; each pass is

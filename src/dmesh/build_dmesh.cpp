@@ -3,9 +3,9 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "dmesh/dmesh_internal.hpp"
@@ -20,7 +20,7 @@ using dmesh_detail::edge_lo;
 using dmesh_detail::Evaluation;
 using dmesh_detail::WorkMesh;
 
-WorkMesh make_work_mesh(const TetMesh& grid, const SignedDistanceFn& phi) {
+WorkMesh make_work_mesh(const TetMesh& grid, const SignedDistanceFn& phi, bool grid_is_box) {
   const std::size_t nv = grid.vertices.size();
   const std::size_t nt = grid.tets.size();
   if (nv > static_cast<std::size_t>(std::numeric_limits<int32_t>::max() / 2)) {
@@ -68,7 +68,8 @@ WorkMesh make_work_mesh(const TetMesh& grid, const SignedDistanceFn& phi) {
   }
   m.forced.assign(nv, 0);
   m.barred.assign(nv, 0);
-  m.grid_boundary = dmesh_detail::grid_boundary_vertices(m.tets, nv);
+  m.grid_boundary = grid_is_box ? dmesh_detail::box_boundary_vertices(m.positions)
+                                : dmesh_detail::grid_boundary_vertices(m.tets, nv);
   dmesh_detail::add_landing_points(m, 0, phi);
   return m;
 }
@@ -98,11 +99,8 @@ std::vector<int32_t> choose_enveloped(const WorkMesh& mesh, const Evaluation& ev
                           for (const int32_t v : tet) c += mesh.positions[static_cast<std::size_t>(v)];
                           const double value = phi(0.25 * c);
                           for (const int32_t v : tet) {
-                            if (wanted[static_cast<std::size_t>(v)] == 0) continue;
-                            std::atomic_ref<double> slot(score[static_cast<std::size_t>(v)]);
-                            double old = slot.load(std::memory_order_relaxed);
-                            while (value > old && !slot.compare_exchange_weak(old, value, std::memory_order_relaxed)) {
-                            }
+                            if (wanted[static_cast<std::size_t>(v)] != 0)
+                              dmesh_detail::atomic_max(score[static_cast<std::size_t>(v)], value);
                           }
                         }
                       });
@@ -197,15 +195,16 @@ DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshP
   if (!phi) throw InvalidInput("dmesh: no signed distance function");
   const double ratio = (1.0 - f) / f;
 
-  WorkMesh mesh = make_work_mesh(grid, phi);
+  WorkMesh mesh = make_work_mesh(grid, phi, params.grid_is_box);
   std::vector<std::string> data_names;
   for (const auto& entry : grid.int_cell_data) data_names.push_back(entry.first);
   if (mesh.cell_data.size() > data_names.size()) data_names.emplace_back("level");
 
   DMeshStats stats;
   Evaluation ev;
+  std::optional<dmesh_detail::VertexStars> stars;  // for the settling; reset when tets are split
   for (int pass = 0;; ++pass) {
-    stats.vertices_settled_out += dmesh_detail::settle(mesh, ratio, params);
+    stats.vertices_settled_out += dmesh_detail::settle(mesh, ratio, params, stars);
     ev = dmesh_detail::evaluate(mesh, ratio, params.collapse_ratio);
     stats.evaluations.push_back(ev.counts);
     if (ev.adequate()) break;
@@ -227,6 +226,7 @@ DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshP
       for (std::size_t k = 0; k < edges.size(); ++k) stats.internal_edges_bisected += force[k];
       const std::size_t first_midpoint = mesh.positions.size();
       dmesh_detail::bisect_edges(mesh, edges, force, phi);
+      stars.reset();
       for (std::size_t k = 0; k < edges.size(); ++k) {
         if (!std::isfinite(mesh.phi[first_midpoint + k])) {
           throw InvalidInput("dmesh: signed distance is not finite at a bisection midpoint");

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +53,26 @@ inline Face sorted_face(int32_t a, int32_t b, int32_t c) {
 // The faces of a tet: face i is opposite vertex i.
 constexpr std::array<std::array<int, 3>, 4> kTetFaces = {{{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}}};
 constexpr std::array<std::array<int, 2>, 6> kTetEdges = {{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
+
+// slot = max(slot, value), safe against other threads doing the same (a maximum does not
+// depend on their order).
+inline void atomic_max(double& slot, double value) {
+  std::atomic_ref<double> ref(slot);
+  double old = ref.load(std::memory_order_relaxed);
+  while (value > old && !ref.compare_exchange_weak(old, value, std::memory_order_relaxed)) {
+  }
+}
+
+// The squared length of the longest edge of `tet`.
+inline double longest_edge_squared(const std::vector<Vec3>& positions, const Tet& tet) {
+  double longest2 = 0.0;
+  for (const auto& e : kTetEdges) {
+    const Vec3& a = positions[static_cast<std::size_t>(tet[static_cast<std::size_t>(e[0])])];
+    const Vec3& b = positions[static_cast<std::size_t>(tet[static_cast<std::size_t>(e[1])])];
+    longest2 = std::max(longest2, squared_norm(a - b));
+  }
+  return longest2;
+}
 
 // Calls emit(i, out) for i in [0, n) in parallel, out a std::vector<T>; returns everything
 // emitted, sorted (so the same for any thread count: T must be totally ordered by value).
@@ -103,6 +125,9 @@ Evaluation evaluate(const WorkMesh& mesh, double ratio, double collapse_ratio);
 // The grid_boundary flags of the input grid: 1 on every vertex of a face owned by one tet.
 // Throws InvalidInput when a face is shared by more than two tets.
 std::vector<uint8_t> grid_boundary_vertices(const std::vector<Tet>& tets, std::size_t vertex_count);
+// 1 on every vertex on the bounding box of `positions`: for a grid that tiles its box (a BMT
+// grid), a superset of grid_boundary_vertices (lattice positions repeat their coordinates).
+std::vector<uint8_t> box_boundary_vertices(const std::vector<Vec3>& positions);
 
 // Splits every edge of `edges` (sorted, unique, edges of the mesh) at its midpoint in every
 // tet around it; the midpoint of edges[k] gets index old vertex count + k, is forced into E
@@ -120,14 +145,33 @@ void add_landing_points(WorkMesh& mesh, std::size_t from, const SignedDistanceFn
 // The smallest ratio, over the four heights of `tet`, of the height with its marked vertices at
 // their landing points to the height at rest (<= 0: the landed tet is flat or inverted).
 double landed_height_ratio(const WorkMesh& mesh, const Tet& tet, const std::vector<uint8_t>& marked);
+// The enveloped vertex that alone anchors tet t (kept) when the tet's landed height ratio is
+// below flatten_limit and the vertex, not forced, lies less than anchor_depth times the tet's
+// longest edge deep; -1 otherwise.
+int32_t flattening_anchor(const WorkMesh& mesh, const Evaluation& ev, std::size_t t, double flatten_limit,
+                          double anchor_depth);
 // The enveloped vertices that alone anchor a kept tet whose landed height ratio is below
 // flatten_limit, lie less than anchor_depth times the tet's longest edge deep (not forced) and
 // have a deeper enveloped neighbour that is no such anchor. Sorted, unique.
 std::vector<int32_t> flattening_anchors(const WorkMesh& mesh, const Evaluation& ev, double flatten_limit,
                                         double anchor_depth);
+// The tets around each vertex of a working mesh (compressed rows, each row increasing).
+struct VertexStars {
+  std::vector<std::size_t> start;  // vertex count + 1
+  std::vector<int32_t> tets;
+  VertexStars(const std::vector<Tet>& all, std::size_t vertex_count);
+  template <class Fn>
+  void each(int32_t v, Fn&& fn) const {
+    const auto u = static_cast<std::size_t>(v);
+    for (std::size_t s = start[u]; s < start[u + 1]; ++s) fn(static_cast<std::size_t>(tets[s]));
+  }
+};
+
 // Bars flattening anchors from E (mesh.barred) and re-envelopes, up to params.settle_rounds
-// times or until none is left; returns how many vertices it barred.
-int64_t settle(WorkMesh& mesh, double ratio, const DMeshParams& params);
+// times or until none is left; returns how many vertices it barred. The same bars as that loop
+// over envelope() and flattening_anchors(), with the rounds after the first updated locally
+// through `stars` (built here when empty; the caller resets it when the tets change).
+int64_t settle(WorkMesh& mesh, double ratio, const DMeshParams& params, std::optional<VertexStars>& stars);
 
 // The index in kTetEdges of the strictly longest edge of `tet`, -1 on a tie. For a BMT tet it
 // is the refinement edge: in each of the three Maubach shapes the refinement edge is the unique

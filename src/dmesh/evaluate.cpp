@@ -109,6 +109,19 @@ std::vector<uint8_t> grid_boundary_vertices(const std::vector<Tet>& tets, std::s
   return flags;
 }
 
+std::vector<uint8_t> box_boundary_vertices(const std::vector<Vec3>& positions) {
+  Box3 box;
+  for (const Vec3& p : positions) box.extend(p);
+  std::vector<uint8_t> flags(positions.size(), 0);
+  tbb::parallel_for(std::size_t{0}, positions.size(), [&](std::size_t v) {
+    const Vec3& p = positions[v];
+    bool on = false;
+    for (int axis = 0; axis < 3; ++axis) on = on || p[axis] == box.min[axis] || p[axis] == box.max[axis];
+    flags[v] = on ? 1 : 0;
+  });
+  return flags;
+}
+
 Evaluation envelope(const WorkMesh& mesh, double ratio) {
   const std::size_t nv = mesh.positions.size();
   const std::size_t nt = mesh.tets.size();

@@ -30,17 +30,16 @@ void add_landing_points(WorkMesh& mesh, std::size_t from, const SignedDistanceFn
   // Only vertices within reach of the surface can ever be marked: |phi| below the longest edge
   // of a tet around them (a marked vertex shares a tet with an enveloped one, which is inside).
   std::vector<double> reach(nv, 0.0);
-  for (const Tet& tet : mesh.tets) {
-    bool touches = false;
-    for (const int32_t v : tet) touches = touches || static_cast<std::size_t>(v) >= from;
-    if (!touches) continue;
-    double longest2 = 0.0;
-    for (const auto& e : kTetEdges) {
-      longest2 = std::max(longest2, squared_norm(mesh.positions[static_cast<std::size_t>(tet[static_cast<std::size_t>(e[0])])] -
-                                                 mesh.positions[static_cast<std::size_t>(tet[static_cast<std::size_t>(e[1])])]));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.tets.size(), 4096), [&](const auto& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      const Tet& tet = mesh.tets[t];
+      bool touches = false;
+      for (const int32_t v : tet) touches = touches || static_cast<std::size_t>(v) >= from;
+      if (!touches) continue;
+      const double longest2 = longest_edge_squared(mesh.positions, tet);
+      for (const int32_t v : tet) atomic_max(reach[static_cast<std::size_t>(v)], longest2);
     }
-    for (const int32_t v : tet) reach[static_cast<std::size_t>(v)] = std::max(reach[static_cast<std::size_t>(v)], longest2);
-  }
+  });
   mesh.landing.resize(nv);
   tbb::parallel_for(from, nv, [&](std::size_t v) {
     const bool near = mesh.phi[v] * mesh.phi[v] <= reach[v];

@@ -451,7 +451,9 @@ class PipelineRun {
     DMesh dmesh;
     {
       const StageClock clock(stats_, "dmesh");
-      dmesh = build_dmesh(result_.mesh, signed_distance, options_.dmesh);
+      DMeshParams params = options_.dmesh;
+      params.grid_is_box = true;  // a BMT grid over its box
+      dmesh = build_dmesh(result_.mesh, signed_distance, params);
     }
     if (dmesh.mesh.tets.empty())
       throw MeshingFailed(fmt::format("no grid vertex is enveloped by the model at level {}: refine (-l or -e)",
