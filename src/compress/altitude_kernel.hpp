@@ -1,9 +1,10 @@
-// The vectorized altitude-spring kernel of the compression step loop: forces, smallest current
-// heights and the min height ratio of a range of tets, two at a time in vector registers.
+// The vectorized tet kernels of the compression step loop, two tets at a time in vector
+// registers: altitude-spring forces and heights, and the height-floor test.
 #pragma once
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "tetpress/geometry.hpp"
@@ -20,5 +21,11 @@ namespace tetpress::compress_detail {
 double altitude_range(std::size_t t0, std::size_t t1, const std::vector<Tet>& tets, const std::vector<Vec3>& x,
                       const std::vector<std::array<double, 4>>& h0, double ks, std::vector<Vec3>& corner_f,
                       std::vector<double>& tet_minh);
+
+// bad[t] = 1 for the tets of [t0, t1) that are not positive at positions x or have a height
+// below fraction times its initial height h0 (vol6^2 < (fraction h0)^2 |n|^2), else 0: the
+// comparisons of the step loop's scalar test on the same values, so the same flags.
+void below_floor_range(std::size_t t0, std::size_t t1, const std::vector<Tet>& tets, const std::vector<Vec3>& x,
+                       const std::vector<std::array<double, 4>>& h0, double fraction, std::vector<uint8_t>& bad);
 
 }  // namespace tetpress::compress_detail

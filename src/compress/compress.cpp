@@ -11,6 +11,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include "compress/altitude_kernel.hpp"
+#include "compress/edge_kernel.hpp"
 #include "compress/springs.hpp"
 #include "compress/topology.hpp"
 #include "tetpress/compress.hpp"
@@ -388,14 +389,8 @@ void Compression::trial_positions() {
       moving_[i] = 0;
       return;
     }
-    Vec3 force{};
-    for (int64_t s = ve.begin(i); s < ve.end(i); ++s) {
-      const int32_t item = ve.item[static_cast<std::size_t>(s)];
-      const auto e = static_cast<std::size_t>(item >> 1);
-      const auto a = static_cast<std::size_t>(topo_.edges[e][0]), b = static_cast<std::size_t>(topo_.edges[e][1]);
-      const Vec3 f = edge_force(x_[a], x_[b], v_[a], v_[b], rest_[e], params_.ks, params_.kd);
-      force += (item & 1) != 0 ? -f : f;
-    }
+    Vec3 force = edge_force_sum(ve.item.data() + ve.begin(i), static_cast<std::size_t>(ve.end(i) - ve.begin(i)),
+                                topo_.edges, x_, v_, rest_, params_.ks, params_.kd);
     double minh = 1.0e300;
     for (int64_t s = vt.begin(i); s < vt.end(i); ++s) {
       const auto corner = static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)]);
@@ -471,7 +466,9 @@ void Compression::step_rule() {
 // 7. Height floor: Jacobi fixed point over the tets.
 void Compression::height_floor() {
   const auto& vt = topo_.vertex_tets;
-  parallel_each(nt_, [&](std::size_t t) { bad_[t] = tet_is_bad(t) ? 1 : 0; });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt_, kGrain), [&](const auto& r) {
+    below_floor_range(r.begin(), r.end(), tets_, xt_, h0_all_, params_.min_height_fraction, bad_);
+  });
   parallel_each(n_, [&](std::size_t i) {
     if (!moving_[i] || halted_[i]) return;
     for (int64_t s = vt.begin(i); s < vt.end(i); ++s) {

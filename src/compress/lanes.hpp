@@ -1,0 +1,30 @@
+// Two doubles in one vector register (GCC/Clang vector extension, IEEE arithmetic per lane):
+// what the vectorized kernels of the step loop compute with, bitwise as scalar code would.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace tetpress::compress_detail {
+
+constexpr std::size_t kLanes = 2;
+typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+
+// std::max and std::min per lane.
+inline Lanes lane_max(Lanes a, Lanes b) { return a < b ? b : a; }
+inline Lanes lane_min(Lanes a, Lanes b) { return b < a ? b : a; }
+
+// The correctly rounded square root per lane (one instruction where the target has it).
+inline Lanes lane_sqrt(Lanes a) {
+#if defined(__SSE2__)
+  return reinterpret_cast<Lanes>(_mm_sqrt_pd(reinterpret_cast<__m128d>(a)));
+#else
+  return Lanes{std::sqrt(a[0]), std::sqrt(a[1])};
+#endif
+}
+
+}  // namespace tetpress::compress_detail
