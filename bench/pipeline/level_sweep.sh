@@ -2,8 +2,9 @@
 # Prints, per model and finest level, what each stage did: tets, halted marked vertices, seconds
 # per stage, dihedral range after compression and after the improvement stage (tetpress's
 # report, which agrees with ../shared/tools/tetquality), H / finest edge and the volume error.
-# Usage: bench/pipeline/level_sweep.sh [build_dir] [model:level,level,... ...]
-#   a level ending in % is an edge length (-e) instead.
+# Usage: bench/pipeline/level_sweep.sh [build_dir] [model:level,level,...[:option,option] ...]
+#   a level ending in % is an edge length (-e) instead; the options after a second colon go to
+#   tetpress (e.g. cow.obj:1%:--allow-self-intersections).
 #   default: spot at levels 12..19 (all three residues mod 3).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -21,13 +22,19 @@ printf '%-16s %3s %9s %7s %6s %6s %6s %6s %6s %6s %6s %13s %13s %6s %7s %8s\n' m
   grid_s dmesh_s regn_s comp_s impr_s total_s 'compressed' 'improved' H/edge vol% B/tet
 for entry in "${cases[@]}"; do
   model="${entry%%:*}"
-  levels="${entry##*:}"
+  rest="${entry#*:}"
+  levels="${rest%%:*}"
+  options=()
+  if [ "$rest" != "$levels" ]; then
+    extra="${rest#*:}"
+    read -r -a options <<< "${extra//,/ }"
+  fi
   name="$(basename "$model")"
   case "$name" in multi.json | *.msh) name="$(basename "$(dirname "$model")")" ;; esac
   for level in ${levels//,/ }; do
     resolution=(-l "$level")
     case "$level" in *%) resolution=(-e "$level") ;; esac
-    /usr/bin/time -f '%e %M' -o "$work/time" "$tetpress" "$model" -o "$work/mesh.msh" "${resolution[@]}" --report "$work/report.json" -q
+    /usr/bin/time -f '%e %M' -o "$work/time" "$tetpress" "$model" -o "$work/mesh.msh" "${resolution[@]}" "${options[@]}" --report "$work/report.json" -q
     read -r wall rss_kb < "$work/time"
     /usr/bin/python3 - "$work/report.json" "$name" "$level" "$rss_kb" <<'PY'
 import json, sys
