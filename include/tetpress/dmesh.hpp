@@ -144,6 +144,8 @@ struct DMesh {
 // the wrong size, or a non-finite phi; MeshingFailed when inadequate edges or vertices remain
 // after max_passes (the message gives the counts left).
 DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshParams& params = {});
+// The same, taking the grid's arrays instead of a copy of them (the grid is left empty).
+DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams& params = {});
 
 // ---------------------------------------------------------------- several regions (DESIGN §5)
 //

@@ -49,9 +49,9 @@ inline LaneTet lane_tet_geometry(const Tet& ta, const Tet& tb, const std::vector
 // See altitude_kernel.hpp. The min over k of vol6 / d_k is taken as vol6 / max d_k (vol6 > 0) or
 // vol6 / min d_k (vol6 <= 0), exact since a correctly rounded division is monotone in its
 // denominator.
-double altitude_range(std::size_t t0, std::size_t t1, const std::vector<Tet>& tets,
-                      const std::vector<Vec3>& x, const std::vector<std::array<double, 4>>& h0, double ks,
-                      std::vector<Vec3>& corner_f, std::vector<double>& tet_minh) {
+double altitude_range(std::size_t t0, std::size_t t1, const std::vector<Tet>& tets, const std::vector<Vec3>& x,
+                      const std::vector<std::array<double, 4>>& h0, double ks, std::size_t first, Vec3* corner_f,
+                      double* tet_minh) {
   double rmin = 1.0e300;
   for (std::size_t b = t0; b < t1; b += kLanes) {
     const std::size_t lanes = std::min(kLanes, t1 - b);
@@ -100,8 +100,8 @@ double altitude_range(std::size_t t0, std::size_t t1, const std::vector<Tet>& te
     const Lanes ratio = vol6 / (vol6 > 0.0 ? dmax : dmin);
     for (std::size_t l = 0; l < lanes; ++l) {
       for (std::size_t k = 0; k < 4; ++k)
-        corner_f[(b + l) * 4 + k] = Vec3{gx[k][l], gy[k][l], gz[k][l]};
-      tet_minh[b + l] = minh[l];
+        corner_f[(b + l - first) * 4 + k] = Vec3{gx[k][l], gy[k][l], gz[k][l]};
+      tet_minh[b + l - first] = minh[l];
       rmin = std::min(rmin, ratio[l]);
     }
   }

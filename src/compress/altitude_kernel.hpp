@@ -13,14 +13,14 @@
 namespace tetpress::compress_detail {
 
 // Altitude springs (4 per tet, reaction on the face) of tets [t0, t1) at positions x with
-// initial heights h0: the force on corner k of tet t goes to corner_f[4 t + k] (the
-// vertex->tets CSR item of that corner), the tet's smallest current height to tet_minh[t];
-// returns the min over the range of height / initial height. The arithmetic is that of
-// tet_geometry + altitude_forces and of the height loops, operation by operation in the same
-// order, so the results are bitwise the same as theirs.
+// initial heights h0: the force on corner k of tet t goes to corner_f[4 (t - first) + k] (first
+// <= t0: the buffer holds tets from `first` on), the tet's smallest current height to
+// tet_minh[t - first]; returns the min over the range of height / initial height. The
+// arithmetic is that of tet_geometry + altitude_forces and of the height loops, operation by
+// operation in the same order, so the results are bitwise the same as theirs.
 double altitude_range(std::size_t t0, std::size_t t1, const std::vector<Tet>& tets, const std::vector<Vec3>& x,
-                      const std::vector<std::array<double, 4>>& h0, double ks, std::vector<Vec3>& corner_f,
-                      std::vector<double>& tet_minh);
+                      const std::vector<std::array<double, 4>>& h0, double ks, std::size_t first, Vec3* corner_f,
+                      double* tet_minh);
 
 // bad[t] = 1 for the tets of [t0, t1) that are not positive at positions x or have a height
 // below fraction times its initial height h0 (vol6^2 < (fraction h0)^2 |n|^2), else 0: the

@@ -55,6 +55,7 @@ void check_params(const CompressParams& p) {
   if (!(p.max_step_fraction > 0.0)) fail("max_step_fraction must be > 0");
   if (p.max_steps < 0) fail("max_steps must be >= 0");
   if (p.halt_patience < 1) fail("halt_patience must be >= 1");
+  if (p.altitude_phase_tets < 1) fail("altitude_phase_tets must be >= 1");
   if (p.stall_steps < 0) fail("stall_steps must be >= 0");
   if (!(p.stall_arrival_fraction >= 0.0)) fail("stall_arrival_fraction must be >= 0");
   if (!(p.arrival_tolerance >= 0.0)) fail("arrival_tolerance must be >= 0");
@@ -148,8 +149,11 @@ class Compression {
   void masses(int max_level, const std::vector<int32_t>* levels);
   void init_marked(const std::vector<uint8_t>& marked);
   bool all_done() const;
+  void phases();
   // The passes of one step, in order.
+  void edge_springs();
   double altitude_springs();  // returns this state's min height ratio
+  double phase_altitude_springs(std::size_t t0, std::size_t t1);
   void marked_directions();
   void trial_positions();
   void arrival_queries();
@@ -166,6 +170,7 @@ class Compression {
   const CompressParams& params_;
   const std::size_t n_, nt_;
   const MeshTopology topo_;
+  const std::size_t phase_tets_;  // CompressParams::altitude_phase_tets
   // Rest state: edge lengths, tet heights (all four; the springs' copy may drop one, and is
   // kept only when it does).
   std::vector<double> rest_;
@@ -176,10 +181,19 @@ class Compression {
   std::vector<int32_t> slot_;  // per vertex: its marked index, -1 when not marked
   // Positions and velocities; trial ones of this step.
   std::vector<Vec3> x_, v_, xt_, vtr_;
-  // Per-step altitude spring results: the force on corner k of tet t at 4 t + k, and each
-  // tet's current smallest height. (Edge springs are evaluated where they are gathered.)
+  // The altitude springs are computed by phases of phase_tets_ consecutive tets: the force on
+  // corner k of tet t of the phase at 4 (t - first) + k, and each of its tets' current smallest
+  // height, then added to the forces of the vertices that phase touches (their tets come in
+  // increasing order, so each vertex adds its corners in the order of a single pass).
   std::vector<Vec3> corner_f_;
   std::vector<double> tet_minh_;
+  std::vector<int64_t> phase_start_;     // per phase + 1, into phase_vertices_
+  std::vector<int32_t> phase_vertices_;  // per phase: the vertices of its tets, increasing
+  // Per vertex during a step: the spring forces so far, the smallest height of its tets so
+  // far, and how many of its vertex_tets items have been added.
+  std::vector<Vec3> force_;
+  std::vector<double> minh_;
+  std::vector<int32_t> added_;
   std::vector<double> step_limit2_;
   std::vector<uint8_t> moving_, halted_, arriving_, bad_, newly_, arrived_;
   std::vector<int32_t> tet_stamp_;
@@ -195,6 +209,7 @@ Compression::Compression(const TetMesh& mesh, const std::vector<uint8_t>& marked
       n_(mesh.vertices.size()),
       nt_(mesh.tets.size()),
       topo_(build_topology(n_, mesh.tets, mesh.tet_region)),
+      phase_tets_(params.altitude_phase_tets),
       x_(mesh.vertices) {
   rest_state();
   masses(max_level, levels);
@@ -202,8 +217,10 @@ Compression::Compression(const TetMesh& mesh, const std::vector<uint8_t>& marked
   v_.assign(n_, Vec3{});
   xt_.resize(n_);
   vtr_.resize(n_);
-  corner_f_.resize(nt_ * 4);
-  tet_minh_.resize(nt_);
+  phases();
+  force_.resize(n_);
+  minh_.resize(n_);
+  added_.resize(n_);
   step_limit2_.assign(n_, 0.0);
   moving_.assign(n_, 0);
   halted_.assign(n_, 0);
@@ -213,6 +230,34 @@ Compression::Compression(const TetMesh& mesh, const std::vector<uint8_t>& marked
   bad_.assign(nt_, 0);
   tet_stamp_.assign(nt_, -1);
 
+}
+
+// The vertices of each phase's tets (vertex_tets lists each vertex's tets in increasing order,
+// so its phases come in order too).
+void Compression::phases() {
+  const std::size_t count = nt_ == 0 ? 0 : (nt_ - 1) / phase_tets_ + 1;
+  const auto& vt = topo_.vertex_tets;
+  const std::size_t size = std::min(nt_, phase_tets_);
+  corner_f_.resize(4 * size);
+  tet_minh_.resize(size);
+  phase_start_.assign(count + 1, 0);
+  const auto each_phase = [&](std::size_t i, auto&& fn) {
+    std::size_t last = count;
+    for (int64_t s = vt.begin(i); s < vt.end(i); ++s) {
+      const std::size_t phase = static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)] >> 2) / phase_tets_;
+      if (phase != last) fn(phase);
+      last = phase;
+    }
+  };
+  for (std::size_t i = 0; i < n_; ++i) each_phase(i, [&](std::size_t phase) { ++phase_start_[phase + 1]; });
+  for (std::size_t p = 0; p < count; ++p) phase_start_[p + 1] += phase_start_[p];
+  phase_vertices_.resize(static_cast<std::size_t>(phase_start_[count]));
+  std::vector<int64_t> fill(phase_start_.begin(), phase_start_.end() - 1);
+  for (std::size_t i = 0; i < n_; ++i) {
+    each_phase(i, [&](std::size_t phase) {
+      phase_vertices_[static_cast<std::size_t>(fill[phase]++)] = static_cast<int32_t>(i);
+    });
+  }
 }
 
 void Compression::rest_state() {
@@ -316,32 +361,77 @@ bool Compression::all_done() const {
   return true;
 }
 
-// 1-2. Altitude spring forces per tet corner and the current smallest height per tet. The
-// ratio height / initial height of this state is reduced on the way (min is exact in any
-// order, so this stays deterministic). Default springs: the vectorized kernel.
+// 1. The edge springs of every vertex (an edge's force is computed from its first vertex, and
+// negated for the second: x + (-f) == x - f exactly, so both ends see the same bits): each
+// vertex's force starts with their sum.
+void Compression::edge_springs() {
+  const auto& ve = topo_.vertex_edges;
+  parallel_each(n_, [&](std::size_t i) {
+    added_[i] = 0;
+    minh_[i] = 1.0e300;
+    if (fixed_[i]) return;
+    force_[i] = edge_force_sum(ve.item.data() + ve.begin(i), static_cast<std::size_t>(ve.end(i) - ve.begin(i)),
+                               topo_.edges, x_, v_, rest_, params_.ks, params_.kd);
+  });
+}
+
+// 2. Altitude spring forces, phase by phase, added to the vertex forces; the current smallest
+// height of the tets of every vertex. The ratio height / initial height of this state is
+// reduced on the way (min is exact in any order, so this stays deterministic).
 double Compression::altitude_springs() {
+  const auto& vt = topo_.vertex_tets;
+  double ratio = 1.0e300;
+  for (std::size_t p = 0; p + 1 < phase_start_.size(); ++p) {
+    const std::size_t t0 = p * phase_tets_, t1 = std::min(nt_, t0 + phase_tets_);
+    ratio = std::min(ratio, phase_altitude_springs(t0, t1));
+    const auto first = static_cast<std::size_t>(phase_start_[p]);
+    parallel_each(static_cast<std::size_t>(phase_start_[p + 1]) - first, [&](std::size_t k) {
+      const auto i = static_cast<std::size_t>(phase_vertices_[first + k]);
+      if (fixed_[i]) return;
+      int64_t s = vt.begin(i) + added_[i];
+      for (; s < vt.end(i); ++s) {
+        const auto corner = static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)]);
+        if ((corner >> 2) >= t1) break;
+        force_[i] += corner_f_[corner - 4 * t0];
+        minh_[i] = std::min(minh_[i], tet_minh_[(corner >> 2) - t0]);
+      }
+      added_[i] = static_cast<int32_t>(s - vt.begin(i));
+    });
+  }
+  return ratio;
+}
+
+// The altitude springs of tets [t0, t1) into the phase buffers (default springs: the
+// vectorized kernel); returns their min height ratio.
+double Compression::phase_altitude_springs(std::size_t t0, std::size_t t1) {
   const double ks = params_.ks;
   if (h0_spring_.empty()) {
     return tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, nt_, kGrain), 1.0e300,
+        tbb::blocked_range<std::size_t>(t0, t1, kGrain), 1.0e300,
         [&](const auto& r, double m) {
-          return std::min(m, altitude_range(r.begin(), r.end(), tets_, x_, h0_all_, ks, corner_f_, tet_minh_));
+          return std::min(m, altitude_range(r.begin(), r.end(), tets_, x_, h0_all_, ks, t0, corner_f_.data(),
+                                            tet_minh_.data()));
         },
         [](double a, double b) { return std::min(a, b); });
   }
-  return parallel_min(nt_, [&](std::size_t t) {
-    const auto g = tet_geometry(corner(x_, t, 0), corner(x_, t, 1), corner(x_, t, 2), corner(x_, t, 3));
-    const auto f = altitude_forces(g, h0_spring_[t], ks, params_.reaction_to_face);
-    double nmax = 0.0, r = 1.0e300;
-    for (int k = 0; k < 4; ++k) {
-      const double n2 = squared_norm(g.n[static_cast<std::size_t>(k)]);
-      nmax = std::max(nmax, n2);
-      r = std::min(r, g.vol6 / (std::sqrt(n2) * h0_all_[t][static_cast<std::size_t>(k)]));
-    }
-    tet_minh_[t] = g.vol6 / std::sqrt(nmax);
-    for (std::size_t k = 0; k < 4; ++k) corner_f_[t * 4 + k] = f[k];
-    return r;
-  });
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(t0, t1, kGrain), 1.0e300,
+      [&](const auto& range, double m) {
+        for (std::size_t t = range.begin(); t < range.end(); ++t) {
+          const auto g = tet_geometry(corner(x_, t, 0), corner(x_, t, 1), corner(x_, t, 2), corner(x_, t, 3));
+          const auto f = altitude_forces(g, h0_spring_[t], ks, params_.reaction_to_face);
+          double nmax = 0.0;
+          for (int k = 0; k < 4; ++k) {
+            const double n2 = squared_norm(g.n[static_cast<std::size_t>(k)]);
+            nmax = std::max(nmax, n2);
+            m = std::min(m, g.vol6 / (std::sqrt(n2) * h0_all_[t][static_cast<std::size_t>(k)]));
+          }
+          tet_minh_[t - t0] = g.vol6 / std::sqrt(nmax);
+          for (std::size_t k = 0; k < 4; ++k) corner_f_[(t - t0) * 4 + k] = f[k];
+        }
+        return m;
+      },
+      [](double a, double b) { return std::min(a, b); });
 }
 
 // 3. The direction of every marked vertex still on its way.
@@ -371,14 +461,10 @@ void Compression::marked_directions() {
   });
 }
 
-// 4. Trial positions and velocities: the edge springs of each vertex (an edge's force is
-// computed from its first vertex, and negated for the second: x + (-f) == x - f exactly, so
-// both ends see the same bits) and the gathered altitude forces.
+// 4. Trial positions and velocities from the forces of 1-2.
 void Compression::trial_positions() {
   const double dt = params_.dt;
   const bool semi = params_.integrator == CompressIntegrator::semi_implicit_euler;
-  const auto& vt = topo_.vertex_tets;
-  const auto& ve = topo_.vertex_edges;
   parallel_each(n_, [&](std::size_t i) {
     halted_[i] = 0;
     arriving_[i] = 0;
@@ -389,15 +475,8 @@ void Compression::trial_positions() {
       moving_[i] = 0;
       return;
     }
-    Vec3 force = edge_force_sum(ve.item.data() + ve.begin(i), static_cast<std::size_t>(ve.end(i) - ve.begin(i)),
-                                topo_.edges, x_, v_, rest_, params_.ks, params_.kd);
-    double minh = 1.0e300;
-    for (int64_t s = vt.begin(i); s < vt.end(i); ++s) {
-      const auto corner = static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)]);
-      force += corner_f_[corner];
-      minh = std::min(minh, tet_minh_[corner >> 2]);
-    }
-    const double limit = params_.max_step_fraction * minh;
+    const Vec3& force = force_[i];
+    const double limit = params_.max_step_fraction * minh_[i];
     step_limit2_[i] = limit * limit;
     const int32_t m = slot_[i];
     if (m >= 0) {
@@ -572,6 +651,7 @@ CompressResult Compression::run(const std::function<void(int, int, int)>& progre
   int step = 0, arrived = 0;
   bool stalled = false;
   while (step < params_.max_steps && !all_done() && !stalled) {
+    edge_springs();
     min_ratio = std::min(min_ratio, altitude_springs());
     marked_directions();
     trial_positions();

@@ -20,7 +20,8 @@ using dmesh_detail::edge_lo;
 using dmesh_detail::Evaluation;
 using dmesh_detail::WorkMesh;
 
-WorkMesh make_work_mesh(const TetMesh& grid, const SignedDistanceFn& phi, bool grid_is_box) {
+// Takes the grid's arrays (the caller's grid is consumed).
+WorkMesh make_work_mesh(TetMesh&& grid, const SignedDistanceFn& phi, bool grid_is_box) {
   const std::size_t nv = grid.vertices.size();
   const std::size_t nt = grid.tets.size();
   if (nv > static_cast<std::size_t>(std::numeric_limits<int32_t>::max() / 2)) {
@@ -40,11 +41,11 @@ WorkMesh make_work_mesh(const TetMesh& grid, const SignedDistanceFn& phi, bool g
   }
   WorkMesh m;
   m.input_vertices = nv;
-  m.positions = grid.vertices;
-  m.tets = grid.tets;
-  m.region = grid.tet_region.empty() ? std::vector<int32_t>(nt, 1) : grid.tet_region;
+  m.positions = std::move(grid.vertices);
+  m.tets = std::move(grid.tets);
+  m.region = grid.tet_region.empty() ? std::vector<int32_t>(nt, 1) : std::move(grid.tet_region);
   bool has_level = false;
-  for (const auto& [name, values] : grid.int_cell_data) {
+  for (auto& [name, values] : grid.int_cell_data) {
     if (values.size() != nt) {
       throw InvalidInput("dmesh: cell data \"" + name + "\" has " + std::to_string(values.size()) +
                          " entries for " + std::to_string(nt) + " tets");
@@ -53,7 +54,7 @@ WorkMesh make_work_mesh(const TetMesh& grid, const SignedDistanceFn& phi, bool g
       has_level = true;
       m.level_slot = m.cell_data.size();
     }
-    m.cell_data.push_back(values);
+    m.cell_data.push_back(std::move(values));
   }
   if (!has_level) {
     m.level_slot = m.cell_data.size();
@@ -178,6 +179,10 @@ DMesh compact(const WorkMesh& mesh, const Evaluation& ev, const std::vector<std:
 }  // namespace
 
 DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshParams& params) {
+  return build_dmesh(TetMesh(grid), phi, params);
+}
+
+DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams& params) {
   const double f = params.envelope_fraction;
   if (!(f > 0.0 && f < 1.0)) {
     throw InvalidInput("dmesh: envelope_fraction must lie in (0, 1), got " + std::to_string(f));
@@ -195,9 +200,10 @@ DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshP
   if (!phi) throw InvalidInput("dmesh: no signed distance function");
   const double ratio = (1.0 - f) / f;
 
-  WorkMesh mesh = make_work_mesh(grid, phi, params.grid_is_box);
   std::vector<std::string> data_names;
   for (const auto& entry : grid.int_cell_data) data_names.push_back(entry.first);
+  const auto region_names = grid.region_names;
+  WorkMesh mesh = make_work_mesh(std::move(grid), phi, params.grid_is_box);
   if (mesh.cell_data.size() > data_names.size()) data_names.emplace_back("level");
 
   DMeshStats stats;
@@ -248,7 +254,7 @@ DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshP
     stats.marked += out.marked[v];
   }
   stats.boundary_faces = ev.counts.boundary_faces;
-  out.mesh.region_names = grid.region_names;
+  out.mesh.region_names = region_names;
   out.stats = std::move(stats);
   return out;
 }

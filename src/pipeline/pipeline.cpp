@@ -453,7 +453,7 @@ class PipelineRun {
       const StageClock clock(stats_, "dmesh");
       DMeshParams params = options_.dmesh;
       params.grid_is_box = true;  // a BMT grid over its box
-      dmesh = build_dmesh(result_.mesh, signed_distance, params);
+      dmesh = build_dmesh(std::move(result_.mesh), signed_distance, params);  // the grid is done with
     }
     if (dmesh.mesh.tets.empty())
       throw MeshingFailed(fmt::format("no grid vertex is enveloped by the model at level {}: refine (-l or -e)",

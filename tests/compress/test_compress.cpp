@@ -338,5 +338,35 @@ TEST(CompressGrid, TorusSameResultForOneAndTwoThreads) {
   check_compressed(c, shape, one, params, "torus");
 }
 
+// The altitude springs in phases of a few tets (every vertex's tets spread over several
+// phases, with both spring kinds) give the bits of one phase over the whole mesh.
+TEST(CompressGrid, AltitudePhasesDoNotChangeTheResult) {
+  const Vec3 centre{0.5, 0.5, 0.5};
+  const compress_test::ShapeFn shape = [&](const Vec3& p) {
+    return compress_test::torus_target(p, centre, 0.28, 0.12);
+  };
+  const auto c = compress_test::make_case(shape, 0.25, 7);
+  ASSERT_GT(c.mesh.tets.size(), 2000u);
+  for (const int springs : {4, 3}) {
+    SCOPED_TRACE("springs per tet " + std::to_string(springs));
+    CompressParams whole;
+    whole.altitude_springs_per_tet = springs;
+    whole.altitude_phase_tets = c.mesh.tets.size();
+    CompressParams phased = whole;
+    phased.altitude_phase_tets = 97;
+    const auto a = compress_to_boundary(c.mesh, c.marked, c.max_level, compress_test::per_vertex(shape), whole);
+    const auto b = compress_to_boundary(c.mesh, c.marked, c.max_level, compress_test::per_vertex(shape), phased);
+    EXPECT_GT(a.steps, 10);
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_EQ(a.arrived, b.arrived);
+    EXPECT_EQ(a.positions, b.positions);
+    EXPECT_EQ(a.min_height_ratio, b.min_height_ratio);
+  }
+  CompressParams none;
+  none.altitude_phase_tets = 0;
+  EXPECT_THROW(compress_to_boundary(c.mesh, c.marked, c.max_level, compress_test::per_vertex(shape), none),
+               InvalidInput);
+}
+
 }  // namespace
 }  // namespace tetpress

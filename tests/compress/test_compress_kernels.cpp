@@ -69,26 +69,29 @@ TEST(CompressKernels, AltitudeRangeEqualsTheScalarSprings) {
   for (const std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{301}}) {
     const RandomTets r = random_tets(count, false, 7);
     const double ks = 1.3;
-    std::vector<Vec3> corner_f(4 * count);
-    std::vector<double> tet_minh(count);
-    const double ratio = altitude_range(0, count, r.tets, r.x, r.h0, ks, corner_f, tet_minh);
-    double expected_ratio = 1.0e300;
-    for (std::size_t t = 0; t < count; ++t) {
-      const auto& c = r.tets[t];
-      const auto at = [&](int k) { return r.x[static_cast<std::size_t>(c[static_cast<std::size_t>(k)])]; };
-      const TetGeometry g = tet_geometry(at(0), at(1), at(2), at(3));
-      ASSERT_GT(g.vol6, 0.0);
-      const auto f = altitude_forces(g, r.h0[t], ks, true);
-      double nmax = 0.0;
-      for (std::size_t k = 0; k < 4; ++k) {
-        expect_same_bits(corner_f[4 * t + k], f[k]);
-        const double n2 = squared_norm(g.n[k]);
-        nmax = std::max(nmax, n2);
-        expected_ratio = std::min(expected_ratio, g.vol6 / (std::sqrt(n2) * r.h0[t][k]));
+    // The whole range into a buffer from tet 0, and a part of it into a buffer from its first.
+    for (const std::size_t t0 : {std::size_t{0}, count / 3}) {
+      std::vector<Vec3> corner_f(4 * (count - t0));
+      std::vector<double> tet_minh(count - t0);
+      const double ratio = altitude_range(t0, count, r.tets, r.x, r.h0, ks, t0, corner_f.data(), tet_minh.data());
+      double expected_ratio = 1.0e300;
+      for (std::size_t t = t0; t < count; ++t) {
+        const auto& c = r.tets[t];
+        const auto at = [&](int k) { return r.x[static_cast<std::size_t>(c[static_cast<std::size_t>(k)])]; };
+        const TetGeometry g = tet_geometry(at(0), at(1), at(2), at(3));
+        ASSERT_GT(g.vol6, 0.0);
+        const auto f = altitude_forces(g, r.h0[t], ks, true);
+        double nmax = 0.0;
+        for (std::size_t k = 0; k < 4; ++k) {
+          expect_same_bits(corner_f[4 * (t - t0) + k], f[k]);
+          const double n2 = squared_norm(g.n[k]);
+          nmax = std::max(nmax, n2);
+          expected_ratio = std::min(expected_ratio, g.vol6 / (std::sqrt(n2) * r.h0[t][k]));
+        }
+        EXPECT_EQ(bits(tet_minh[t - t0]), bits(g.vol6 / std::sqrt(nmax)));
       }
-      EXPECT_EQ(bits(tet_minh[t]), bits(g.vol6 / std::sqrt(nmax)));
+      EXPECT_EQ(bits(ratio), bits(expected_ratio));
     }
-    EXPECT_EQ(bits(ratio), bits(expected_ratio));
   }
 }
 
