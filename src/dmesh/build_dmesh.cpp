@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -145,34 +146,59 @@ std::vector<uint64_t> first_pass_edges(const WorkMesh& mesh, const Evaluation& e
   return edges;
 }
 
+// The kept tets and their vertices, renumbered in their order: counts first, then every item
+// written at its place in parallel.
 DMesh compact(const WorkMesh& mesh, const Evaluation& ev, const std::vector<std::string>& data_names) {
   const std::size_t nv = mesh.positions.size();
   const std::size_t nt = mesh.tets.size();
+  std::vector<uint8_t> used(nv, 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      if (ev.kept[t] == 0) continue;
+      for (const int32_t v : mesh.tets[t])
+        std::atomic_ref<uint8_t>(used[static_cast<std::size_t>(v)]).store(1, std::memory_order_relaxed);
+    }
+  });
   std::vector<int32_t> new_index(nv, -1);
-  for (std::size_t t = 0; t < nt; ++t) {
-    if (ev.kept[t] == 0) continue;
-    for (const int32_t v : mesh.tets[t]) new_index[static_cast<std::size_t>(v)] = 0;
-  }
+  int32_t next_vertex = 0;
+  for (std::size_t v = 0; v < nv; ++v)
+    if (used[v] != 0) new_index[v] = next_vertex++;
+  std::vector<int32_t> tet_place(nt, -1);
+  int32_t next_tet = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+    if (ev.kept[t] != 0) tet_place[t] = next_tet++;
+
   DMesh out;
-  int32_t next = 0;
-  for (std::size_t v = 0; v < nv; ++v) {
-    if (new_index[v] < 0) continue;
-    new_index[v] = next++;
-    out.mesh.vertices.push_back(mesh.positions[v]);
-    out.phi.push_back(mesh.phi[v]);
-    out.enveloped.push_back(ev.enveloped[v]);
-    out.marked.push_back(ev.marked[v]);
-    out.source_vertex.push_back(v < mesh.input_vertices ? static_cast<int32_t>(v) : -1);
-  }
-  for (const std::string& name : data_names) out.mesh.int_cell_data.emplace_back(name, std::vector<int32_t>{});
-  for (std::size_t t = 0; t < nt; ++t) {
-    if (ev.kept[t] == 0) continue;
-    Tet tet = mesh.tets[t];
-    for (int32_t& v : tet) v = new_index[static_cast<std::size_t>(v)];
-    out.mesh.tets.push_back(tet);
-    out.mesh.tet_region.push_back(mesh.region[t]);
-    for (std::size_t d = 0; d < data_names.size(); ++d) out.mesh.int_cell_data[d].second.push_back(mesh.cell_data[d][t]);
-  }
+  const auto vertices = static_cast<std::size_t>(next_vertex);
+  out.mesh.vertices.resize(vertices);
+  out.phi.resize(vertices);
+  out.enveloped.resize(vertices);
+  out.marked.resize(vertices);
+  out.source_vertex.resize(vertices);
+  tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) {
+    if (new_index[v] < 0) return;
+    const auto k = static_cast<std::size_t>(new_index[v]);
+    out.mesh.vertices[k] = mesh.positions[v];
+    out.phi[k] = mesh.phi[v];
+    out.enveloped[k] = ev.enveloped[v];
+    out.marked[k] = ev.marked[v];
+    out.source_vertex[k] = v < mesh.input_vertices ? static_cast<int32_t>(v) : -1;
+  });
+  const auto tets = static_cast<std::size_t>(next_tet);
+  out.mesh.tets.resize(tets);
+  out.mesh.tet_region.resize(tets);
+  for (const std::string& name : data_names) out.mesh.int_cell_data.emplace_back(name, std::vector<int32_t>(tets));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      if (tet_place[t] < 0) continue;
+      const auto k = static_cast<std::size_t>(tet_place[t]);
+      Tet tet = mesh.tets[t];
+      for (int32_t& v : tet) v = new_index[static_cast<std::size_t>(v)];
+      out.mesh.tets[k] = tet;
+      out.mesh.tet_region[k] = mesh.region[t];
+      for (std::size_t d = 0; d < data_names.size(); ++d) out.mesh.int_cell_data[d].second[k] = mesh.cell_data[d][t];
+    }
+  });
   return out;
 }
 
