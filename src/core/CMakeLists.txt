@@ -1,1 +1,1 @@
-tetpress_stage(core SOURCES boundary_model.cpp DEPS spdlog::spdlog fmt::fmt)
+tetpress_stage(core SOURCES boundary_model.cpp face_pairs.cpp DEPS spdlog::spdlog fmt::fmt TBB::tbb)

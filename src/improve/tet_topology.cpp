@@ -8,9 +8,9 @@
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include "tetpress/errors.hpp"
+#include "tetpress/face_pairs.hpp"
 
 namespace tetpress::improve_detail {
 
@@ -24,12 +24,6 @@ Face face_of(const Tet& t, int i) {
 }
 
 namespace {
-
-struct FaceRecord {
-  Face face;
-  int32_t slot;  // tet * 4 + corner
-  friend auto operator<=>(const FaceRecord&, const FaceRecord&) = default;
-};
 
 int corner_of(const Tet& t, int32_t v) {
   for (int k = 0; k < 4; ++k)
@@ -63,23 +57,16 @@ TetTopology::TetTopology(const TetMesh& mesh) {
   for (std::size_t t = nt; t-- > 0;)
     for (const int32_t v : tets_[t]) vertex_tet_[static_cast<std::size_t>(v)] = static_cast<int32_t>(t);
 
-  std::vector<FaceRecord> faces(4 * nt);
+  const FacePairs pairs = face_pairs(tets_, nv);
+  if (pairs.overfull_slot >= 0)
+    throw InvalidInput(fmt::format("improve: a face of tet {} is shared by more than two tets (non-conforming mesh)",
+                                   pairs.overfull_slot / 4));
   tbb::parallel_for(std::size_t{0}, nt, [&](std::size_t t) {
-    for (int i = 0; i < 4; ++i)
-      faces[4 * t + static_cast<std::size_t>(i)] = {face_of(tets_[t], i), static_cast<int32_t>(4 * t) + i};
-  });
-  tbb::parallel_sort(faces.begin(), faces.end());
-  for (std::size_t f = 0; f < faces.size();) {
-    std::size_t g = f + 1;
-    while (g < faces.size() && faces[g].face == faces[f].face) ++g;
-    if (g - f > 2) throw InvalidInput(fmt::format("improve: a face is shared by {} tets (non-conforming mesh)", g - f));
-    if (g - f == 2) {
-      const int32_t s0 = faces[f].slot, s1 = faces[f + 1].slot;
-      neighbour_[static_cast<std::size_t>(s0 / 4)][static_cast<std::size_t>(s0 % 4)] = s1 / 4;
-      neighbour_[static_cast<std::size_t>(s1 / 4)][static_cast<std::size_t>(s1 % 4)] = s0 / 4;
+    for (std::size_t i = 0; i < 4; ++i) {
+      const int32_t other = pairs.partner[4 * t + i];
+      if (other >= 0) neighbour_[t][i] = other / 4;
     }
-    f = g;
-  }
+  });
 }
 
 void TetTopology::star(int32_t v, std::vector<int32_t>& out) const {

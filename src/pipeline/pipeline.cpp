@@ -22,6 +22,7 @@
 #include "tetpress/bmt.hpp"
 #include "tetpress/distance.hpp"
 #include "tetpress/errors.hpp"
+#include "tetpress/face_pairs.hpp"
 #include "tetpress/improve.hpp"
 #include "tetpress/junction_curves.hpp"
 
@@ -292,26 +293,13 @@ std::vector<double> region_volumes(const BoundaryModel& model) {
 
 // 1 for every vertex of a face that belongs to one tet only.
 std::vector<uint8_t> hull_vertices(const TetMesh& mesh) {
-  std::vector<std::array<int32_t, 3>> faces(mesh.tets.size() * 4);
-  tbb::parallel_for(std::size_t{0}, mesh.tets.size(), [&](std::size_t t) {
-    const Tet& tet = mesh.tets[t];
-    for (std::size_t k = 0; k < 4; ++k) {
-      std::array<int32_t, 3> face{};
-      std::size_t m = 0;
-      for (std::size_t j = 0; j < 4; ++j)
-        if (j != k) face[m++] = tet[j];
-      std::sort(face.begin(), face.end());
-      faces[t * 4 + k] = face;
-    }
-  });
-  tbb::parallel_sort(faces.begin(), faces.end());
+  const FacePairs pairs = face_pairs(mesh.tets, mesh.vertices.size());
   std::vector<uint8_t> hull(mesh.vertices.size(), 0);
-  for (std::size_t i = 0; i < faces.size();) {
-    std::size_t j = i + 1;
-    while (j < faces.size() && faces[j] == faces[i]) ++j;
-    if (j - i == 1)
-      for (const int32_t v : faces[i]) hull[static_cast<std::size_t>(v)] = 1;
-    i = j;
+  for (std::size_t slot = 0; slot < pairs.partner.size(); ++slot) {
+    if (pairs.partner[slot] >= 0) continue;
+    const Tet& tet = mesh.tets[slot / 4];
+    for (std::size_t j = 0; j < 4; ++j)
+      if (j != slot % 4) hull[static_cast<std::size_t>(tet[j])] = 1;
   }
   return hull;
 }

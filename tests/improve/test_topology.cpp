@@ -7,6 +7,7 @@
 #include "improve/tet_topology.hpp"
 #include "improve_support.hpp"
 #include "tetpress/errors.hpp"
+#include "tetpress/face_pairs.hpp"
 
 namespace tetpress::improve_detail {
 namespace {
@@ -146,6 +147,37 @@ TEST(TetTopology, RejectsNonConformingInput) {
   TetMesh bad = edge_star(regular_ring(3, 1.0));
   bad.tets[0][0] = 99;
   EXPECT_THROW(TetTopology{bad}, InvalidInput);
+}
+
+// face_pairs against a quadratic search over all faces, on a jittered Kuhn box (every face
+// of every tet either glued to exactly one other or on the hull).
+TEST(FacePairs, EqualsTheQuadraticMatching) {
+  const TetMesh mesh = kuhn_box(3, 4, 2, 0.1, 7);
+  const FacePairs pairs = face_pairs(mesh.tets, mesh.vertices.size());
+  ASSERT_EQ(pairs.partner.size(), 4 * mesh.tets.size());
+  EXPECT_EQ(pairs.overfull_slot, -1);
+  std::size_t glued = 0;
+  for (std::size_t s = 0; s < pairs.partner.size(); ++s) {
+    const Face f = face_of(mesh.tets[s / 4], static_cast<int>(s % 4));
+    int32_t expected = -1;
+    for (std::size_t o = 0; o < pairs.partner.size(); ++o)
+      if (o / 4 != s / 4 && face_of(mesh.tets[o / 4], static_cast<int>(o % 4)) == f) expected = static_cast<int32_t>(o);
+    EXPECT_EQ(pairs.partner[s], expected) << "slot " << s;
+    glued += expected >= 0 ? 1 : 0;
+  }
+  // A 3 x 4 x 2 box of 6-tet cubes: 24 cubes, 2 * (12 + 6 + 8) = 52 hull squares of 2 faces.
+  EXPECT_EQ(pairs.partner.size() - glued, 104u);
+  EXPECT_TRUE(face_pairs({}, 0).partner.empty());
+}
+
+TEST(FacePairs, NamesAFaceOfThreeTets) {
+  TetMesh mesh = edge_star(regular_ring(3, 1.0));
+  mesh.vertices.push_back({0, 0, 3});
+  mesh.tets.push_back({0, 1, 3, 5});  // a third tet on face (0, 1, 3)
+  const FacePairs pairs = face_pairs(mesh.tets, mesh.vertices.size());
+  ASSERT_GE(pairs.overfull_slot, 0);
+  const auto slot = static_cast<std::size_t>(pairs.overfull_slot);
+  EXPECT_EQ(face_of(mesh.tets[slot / 4], static_cast<int>(slot % 4)), (Face{0, 1, 3}));
 }
 
 }  // namespace
