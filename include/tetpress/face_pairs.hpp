@@ -22,4 +22,8 @@ struct FacePairs {
 // tets index vertices in [0, vertex_count); deterministic for any thread count.
 FacePairs face_pairs(const std::vector<Tet>& tets, std::size_t vertex_count);
 
+// 1 on every vertex of a face that no other tet shares (the mesh's boundary), else 0.
+std::vector<uint8_t> unshared_face_vertices(const std::vector<Tet>& tets, std::size_t vertex_count,
+                                            const FacePairs& pairs);
+
 }  // namespace tetpress

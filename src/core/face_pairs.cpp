@@ -84,4 +84,16 @@ FacePairs face_pairs(const std::vector<Tet>& tets, std::size_t vertex_count) {
   return out;
 }
 
+std::vector<uint8_t> unshared_face_vertices(const std::vector<Tet>& tets, std::size_t vertex_count,
+                                            const FacePairs& pairs) {
+  std::vector<uint8_t> flags(vertex_count, 0);
+  for (std::size_t slot = 0; slot < pairs.partner.size(); ++slot) {
+    if (pairs.partner[slot] >= 0) continue;
+    const Tet& tet = tets[slot / 4];
+    for (std::size_t j = 0; j < 4; ++j)
+      if (j != slot % 4) flags[static_cast<std::size_t>(tet[j])] = 1;
+  }
+  return flags;
+}
+
 }  // namespace tetpress

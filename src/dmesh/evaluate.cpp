@@ -8,6 +8,7 @@
 
 #include "dmesh/dmesh_internal.hpp"
 #include "tetpress/errors.hpp"
+#include "tetpress/face_pairs.hpp"
 
 namespace tetpress::dmesh_detail {
 namespace {
@@ -56,57 +57,15 @@ int link_components(const std::vector<LinkEntry>& entries, std::size_t begin, st
 }  // namespace
 
 std::vector<uint8_t> grid_boundary_vertices(const std::vector<Tet>& tets, std::size_t vertex_count) {
-  // Faces bucketed by their smallest vertex (counting sort), each bucket sorted: linear time.
-  const std::size_t nt = tets.size();
-  std::vector<uint32_t> start(vertex_count + 1, 0);
-  const auto face_of = [&](std::size_t t, int i) {
-    const Tet& tet = tets[t];
-    const auto& f = kTetFaces[static_cast<std::size_t>(i)];
-    return sorted_face(tet[static_cast<std::size_t>(f[0])], tet[static_cast<std::size_t>(f[1])],
-                       tet[static_cast<std::size_t>(f[2])]);
-  };
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t t = r.begin(); t != r.end(); ++t) {
-      for (int i = 0; i < 4; ++i) {
-        std::atomic_ref<uint32_t>(start[static_cast<std::size_t>(face_of(t, i)[0]) + 1]).fetch_add(1, std::memory_order_relaxed);
-      }
-    }
-  });
-  for (std::size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
-  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-  std::vector<uint64_t> rest(4 * nt);  // (middle, largest) of each face, in its bucket
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t t = r.begin(); t != r.end(); ++t) {
-      for (int i = 0; i < 4; ++i) {
-        const Face f = face_of(t, i);
-        const uint32_t slot = std::atomic_ref<uint32_t>(fill[static_cast<std::size_t>(f[0])]).fetch_add(1, std::memory_order_relaxed);
-        rest[slot] = edge_key(f[1], f[2]);
-      }
-    }
-  });
-  std::vector<uint8_t> flags(vertex_count, 0);
-  std::vector<uint8_t> overfull(vertex_count, 0);
-  tbb::parallel_for(std::size_t{0}, vertex_count, [&](std::size_t v) {
-    const auto begin = rest.begin() + start[v], end = rest.begin() + start[v + 1];
-    std::sort(begin, end);
-    for (auto it = begin; it != end;) {
-      auto next = it + 1;
-      while (next != end && *next == *it) ++next;
-      if (next - it > 2) overfull[v] = 1;
-      if (next - it == 1) {
-        set_flag(flags, static_cast<int32_t>(v));
-        set_flag(flags, edge_lo(*it));
-        set_flag(flags, edge_hi(*it));
-      }
-      it = next;
-    }
-  });
-  for (std::size_t v = 0; v < vertex_count; ++v) {
-    if (overfull[v] != 0) {
-      throw InvalidInput("grid: a face at vertex " + std::to_string(v) + " is shared by more than two tets");
-    }
+  const FacePairs pairs = face_pairs(tets, vertex_count);
+  if (pairs.overfull_slot >= 0) {
+    const auto slot = static_cast<std::size_t>(pairs.overfull_slot);
+    int32_t lowest = INT32_MAX;  // the face's smallest vertex
+    for (std::size_t j = 0; j < 4; ++j)
+      if (j != slot % 4) lowest = std::min(lowest, tets[slot / 4][j]);
+    throw InvalidInput("grid: a face at vertex " + std::to_string(lowest) + " is shared by more than two tets");
   }
-  return flags;
+  return unshared_face_vertices(tets, vertex_count, pairs);
 }
 
 std::vector<uint8_t> box_boundary_vertices(const std::vector<Vec3>& positions) {

@@ -293,15 +293,7 @@ std::vector<double> region_volumes(const BoundaryModel& model) {
 
 // 1 for every vertex of a face that belongs to one tet only.
 std::vector<uint8_t> hull_vertices(const TetMesh& mesh) {
-  const FacePairs pairs = face_pairs(mesh.tets, mesh.vertices.size());
-  std::vector<uint8_t> hull(mesh.vertices.size(), 0);
-  for (std::size_t slot = 0; slot < pairs.partner.size(); ++slot) {
-    if (pairs.partner[slot] >= 0) continue;
-    const Tet& tet = mesh.tets[slot / 4];
-    for (std::size_t j = 0; j < 4; ++j)
-      if (j != slot % 4) hull[static_cast<std::size_t>(tet[j])] = 1;
-  }
-  return hull;
+  return unshared_face_vertices(mesh.tets, mesh.vertices.size(), face_pairs(mesh.tets, mesh.vertices.size()));
 }
 
 // Removes the vertices flagged in `gone` (in no tet) from the result's mesh and its per-vertex
