@@ -37,14 +37,15 @@ PointTriangleResult closest_point_on_triangle(const Vec3& p, const Vec3& a, cons
 // (The signed solid angle of a triangle, solid_angle(), is in geometry.hpp.)
 
 struct WindingParams {
-  double beta = 2.0;         // a tree node is "far" when distance > beta * node radius (>0);
-                             // beta <= 0 means exact evaluation everywhere
+  double beta = 4.0;         // a tree node is "far" when distance > beta * node radius (>0);
+                             // beta <= 0 means exact evaluation everywhere. With the
+                             // second-order far field, 4 keeps |fast - exact| < 1e-3.
   int max_leaf_triangles = 8;  // BVH leaf size (triangles)
 };
 
 // Per-region generalized winding numbers (Jacobson et al. 2013):
 // w_r(p) = (sum of solid angles of triangles with from == r minus those with to == r) / 4 pi,
-// evaluated exactly or hierarchically (Barill et al. 2018, first-order dipole far field).
+// evaluated exactly or hierarchically (Barill et al. 2018: dipole, first- and second-order far field).
 // Immutable after construction; every query is const and thread-safe.
 class WindingNumbers {
  public:

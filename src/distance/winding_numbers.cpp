@@ -1,5 +1,6 @@
 // Per-region generalized winding numbers: exact sums of solid angles, and a hierarchical
-// evaluation over a BVH with per-region dipole + first-order moments far away (Barill et al. 2018).
+// evaluation over a BVH with per-region dipole, first- and second-order moments far away
+// (Barill et al. 2018).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -26,6 +27,9 @@ struct WindingNumbers::Impl {
   std::vector<Vec3> dipole;  // node * slots + region: sum of signed half area vectors
   // node * slots + region: first moment M_ij = sum of signed av_i (centroid - center)_j.
   std::vector<std::array<double, 9>> moment;
+  // node * slots + region: second moment N_i,jk = sum of signed av_i times the mean of
+  // (x - center)_j (x - center)_k over the triangle; per i the 6 entries jk = xx yy zz xy xz yz.
+  std::vector<std::array<double, 18>> moment2;
 
   void add_exact(const Vec3& p, int32_t b, int32_t e, std::span<double> w) const {
     for (int32_t i = b; i < e; ++i) {
@@ -63,6 +67,7 @@ WindingNumbers::WindingNumbers(const BoundaryModel& model, const WindingParams& 
   m.radius.resize(nn);
   m.dipole.assign(nn * static_cast<std::size_t>(m.slots), Vec3{});
   m.moment.assign(nn * static_cast<std::size_t>(m.slots), std::array<double, 9>{});
+  m.moment2.assign(nn * static_cast<std::size_t>(m.slots), std::array<double, 18>{});
   // Each node sums its own triangles into its own slots: nodes in parallel, the same bits for
   // any thread count.
   tbb::parallel_for(std::size_t{0}, nn, [&](std::size_t k) {
@@ -84,6 +89,7 @@ WindingNumbers::WindingNumbers(const BoundaryModel& model, const WindingParams& 
     }
     const Vec3 ctr = area > 0.0 ? weighted / area : node.box.center();
     auto* mom = &m.moment[k * static_cast<std::size_t>(m.slots)];
+    auto* mom2 = &m.moment2[k * static_cast<std::size_t>(m.slots)];
     for (int32_t i = node.begin; i < node.end; ++i) {
       const auto& c = m.corners[i];
       const Vec3 av = 0.5 * triangle_area_vector(c[0], c[1], c[2]);
@@ -92,6 +98,22 @@ WindingNumbers::WindingNumbers(const BoundaryModel& model, const WindingParams& 
         for (int b = 0; b < 3; ++b) {
           mom[m.regions[i].from][3 * a + b] += av[a] * g[b];
           mom[m.regions[i].to][3 * a + b] -= av[a] * g[b];
+        }
+      }
+      // Mean of u u^T over the triangle, u = x - ctr: (sum_m u_m u_m^T + s s^T) / 12, s = sum_m u_m.
+      const std::array<Vec3, 3> u = {c[0] - ctr, c[1] - ctr, c[2] - ctr};
+      const Vec3 sum = u[0] + u[1] + u[2];
+      constexpr int kJ[6] = {0, 1, 2, 0, 0, 1}, kK[6] = {0, 1, 2, 1, 2, 2};
+      std::array<double, 6> cov{};
+      for (int e = 0; e < 6; ++e) {
+        double v = sum[kJ[e]] * sum[kK[e]];
+        for (const Vec3& um : u) v += um[kJ[e]] * um[kK[e]];
+        cov[static_cast<std::size_t>(e)] = v / 12.0;
+      }
+      for (int a = 0; a < 3; ++a) {
+        for (int e = 0; e < 6; ++e) {
+          mom2[m.regions[i].from][static_cast<std::size_t>(6 * a + e)] += av[a] * cov[static_cast<std::size_t>(e)];
+          mom2[m.regions[i].to][static_cast<std::size_t>(6 * a + e)] -= av[a] * cov[static_cast<std::size_t>(e)];
         }
       }
     }
@@ -133,10 +155,12 @@ void WindingNumbers::fast(const Vec3& p, std::span<double> w) const {
     const double d2 = squared_norm(d);
     const double r = m.radius[k];
     if (d2 > beta2 * r * r) {
-      // Omega ~ G(d).D + sum_ij J_ij(d) M_ij with G(r) = r/|r|^3 and its Jacobian
-      // J = I/|r|^3 - 3 r r^T/|r|^5 (d = center - p): dipole plus first-order correction.
+      // Omega ~ G(d).D + sum_ij J_ij(d) M_ij + 1/2 sum_ijk H_ijk(d) N_ijk with G(r) = r/|r|^3,
+      // J = I/|r|^3 - 3 r r^T/|r|^5 and H_ijk = -3 (d_ij r_k + d_ik r_j + d_jk r_i)/|r|^5 +
+      // 15 r_i r_j r_k/|r|^7 (d = center - p): dipole, first- and second-order corrections.
       const double inv3 = 1.0 / (d2 * std::sqrt(d2));
       const double inv5 = inv3 / d2;
+      const double inv7 = inv5 / d2;
       const std::size_t base = static_cast<std::size_t>(k) * static_cast<std::size_t>(m.slots);
       for (int32_t s = 0; s < m.slots; ++s) {
         const Vec3& dip = m.dipole[base + s];
@@ -145,7 +169,20 @@ void WindingNumbers::fast(const Vec3& p, std::span<double> w) const {
         const double dmd = d.x * (mm[0] * d.x + mm[1] * d.y + mm[2] * d.z) +
                            d.y * (mm[3] * d.x + mm[4] * d.y + mm[5] * d.z) +
                            d.z * (mm[6] * d.x + mm[7] * d.y + mm[8] * d.z);
-        w[s] += dot(d, dip) * inv3 + trace * inv3 - 3.0 * dmd * inv5;
+        // Per i, N_i = [xx xy xz; xy yy yz; xz yz zz]: sum_i (N_i d)_i, sum_i d_i tr N_i and
+        // sum_i d_i d^T N_i d.
+        const auto& n2 = m.moment2[base + s];
+        double row = 0.0, dtrace = 0.0, ddnd = 0.0;
+        for (int a = 0; a < 3; ++a) {
+          const double* q = &n2[static_cast<std::size_t>(6 * a)];
+          const Vec3 nd{q[0] * d.x + q[3] * d.y + q[4] * d.z, q[3] * d.x + q[1] * d.y + q[5] * d.z,
+                        q[4] * d.x + q[5] * d.y + q[2] * d.z};
+          row += nd[a];
+          dtrace += d[a] * (q[0] + q[1] + q[2]);
+          ddnd += d[a] * dot(d, nd);
+        }
+        const double second = 0.5 * (-3.0 * (2.0 * row + dtrace) * inv5 + 15.0 * ddnd * inv7);
+        w[s] += dot(d, dip) * inv3 + trace * inv3 - 3.0 * dmd * inv5 + second;
       }
     } else if (m.first_child[k] < 0) {
       m.add_exact(p, m.begin[k], m.end[k], w);

@@ -157,6 +157,33 @@ BoundaryModel two_boxes() {  // box 1 = [0,1]^3, box 2 = [1,2]x[0,1]^2, sharing 
   return out;
 }
 
+// The far field of one open triangle seen from distance D (the root node far): with the
+// second-order term its error falls as D^-5 (doubling D divides it by ~32; a first-order far
+// field gives ~16), and at D = 8 node radii it is far below 1e-3.
+TEST(WindingNumbers, SecondOrderFarField) {
+  BoundaryModel m;
+  m.vertices = {{0.0, 0.0, 0.0}, {1.0, 0.1, 0.0}, {0.3, 0.9, 0.2}};
+  m.triangles = {{0, 1, 2}};
+  m.triangle_regions = {{1, 0}};
+  m.source = "one triangle";
+  WindingParams params;
+  params.beta = 1.5;
+  const WindingNumbers w(m, params);
+  std::vector<double> fast(2), exact(2);
+  const Vec3 direction = normalized(Vec3{0.3, -0.5, 0.8});
+  std::vector<double> error;
+  for (const double distance : {4.0, 8.0, 16.0}) {
+    const Vec3 p = Vec3{0.4, 0.35, 0.07} + distance * direction;
+    w.fast(p, fast);
+    w.exact(p, exact);
+    EXPECT_NE(exact[1], 0.0);
+    error.push_back(std::abs(fast[1] - exact[1]));
+  }
+  EXPECT_GT(error[0] / error[1], 24.0);
+  EXPECT_GT(error[1] / error[2], 24.0);
+  EXPECT_LT(error[1], 1e-5);
+}
+
 TEST(BoundaryDistance, TwoBoxesSidesAndInterface) {
   const BoundaryModel m = two_boxes();
   ASSERT_EQ(m.triangles.size(), 22u);

@@ -206,17 +206,15 @@ TEST_P(Models, SidesMatchWindingNumbers) {
   } else {
     EXPECT_LE(wrong.load(), checked.load() / 50) << GetParam().name;
   }
-  // First-order far field: max error 3.6e-2 (mean 2.8e-3) at the default beta = 2, which is
-  // plenty for classification (w jumps by 1); 1e-3 everywhere needs beta ~ 10 (saltdome: 1.5e-3 at 8).
-  WindingParams accurate;
-  accurate.beta = 10.0;
-  const WindingNumbers w8(m, accurate);
+  // Second-order far field at the default beta = 4: within 1e-3 of the exact sums (max 2.4e-4
+  // spot, 2.7e-4 fandisk, 4.5e-4 saltdome; 6.6e-3 / 6.1e-3 / 7.6e-3 at beta = 2, where the
+  // first-order one alone was off by up to 3.6e-2 and needed beta ~ 10 for 1e-3).
   std::vector<double> fast(static_cast<std::size_t>(w.region_slots()));
   std::vector<double> exact(fast.size());
   double max_err = 0.0;
   for (std::size_t i = 0; i < pts.size(); i += 200) {
-    w8.fast(pts[i], fast);
-    w8.exact(pts[i], exact);
+    w.fast(pts[i], fast);
+    w.exact(pts[i], exact);
     for (std::size_t r = 0; r < fast.size(); ++r) {
       max_err = std::max(max_err, std::abs(fast[r] - exact[r]));
     }
