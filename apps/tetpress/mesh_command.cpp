@@ -289,8 +289,8 @@ int run_mesh(const MeshCommandOptions& options) {
   ModelCheckOptions check_options;
   check_options.allow_open = options.allow_open;
   const ModelCheck check = check_model(model, check_options);
+  const SelfIntersectionReport crossings = count_self_intersections(model, 1);
   if (!options.allow_self_intersections) {
-    const SelfIntersectionReport crossings = count_self_intersections(model, 1);
     if (crossings.total() > 0)
       throw InvalidInput(fmt::format(
           "{}: the boundary intersects itself ({} crossing triangle pairs, e.g. triangles {} and {}), so inside and "
@@ -307,6 +307,8 @@ int run_mesh(const MeshCommandOptions& options) {
   mesh_options.feature_levels = options.feature_levels;
   mesh_options.finish = options.finish;
   mesh_options.stop_after = stop_after;
+  // A model that does not bound a solid by itself: the solid its winding numbers give.
+  mesh_options.winding_solid = !check.closed() || crossings.total() > 0;
 
   ProgressFn progress;
   if (options.show_progress) {
@@ -367,6 +369,10 @@ int run_mesh(const MeshCommandOptions& options) {
           {"enveloped", stats.dmesh.enveloped},
           {"marked", stats.dmesh.marked}}},
         {"regions", regions_stage_json(stats)},
+        {"winding_solid",
+         {{"used", mesh_options.winding_solid},
+          {"internal_triangles", stats.solid_internal_triangles},
+          {"sheet_triangles", stats.solid_sheet_triangles}}},
         {"compress",
          {{"steps", stats.compress_steps},
           {"marked", stats.marked},

@@ -49,4 +49,8 @@ struct BoundaryModel {
 // Bounding box of the referenced vertices.
 Box3 bounding_box(const BoundaryModel& model);
 
+// The triangles of `model` with the exterior on one side, as one region 1 (outward normals):
+// the boundary of the union of its regions.
+BoundaryModel outer_boundary(const BoundaryModel& model);
+
 }  // namespace tetpress

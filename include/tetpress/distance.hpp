@@ -59,6 +59,7 @@ class WindingNumbers {
   // Fill w (size region_slots()) with w_r(p) for every region id r.
   void exact(const Vec3& p, std::span<double> w) const;
   void fast(const Vec3& p, std::span<double> w) const;
+  void fast(const Vec3& p, std::span<double> w, double beta) const;  // this beta instead of the params'
   // The region r >= 1 with the largest w_r > 0.5, else 0 (exterior).
   int32_t region_of(const Vec3& p) const;        // hierarchical
   int32_t region_of_exact(const Vec3& p) const;  // direct sum over every triangle

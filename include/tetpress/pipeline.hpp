@@ -42,6 +42,11 @@ struct MeshOptions {
   // For several regions the compression stops when 20 steps bring fewer arrivals than 0.1% of
   // the marked vertices (CompressParams::stall_steps; 0: as `compress` says).
   int multi_region_stall_steps = 20;
+  // An open or self-intersecting model: the solid it evidently encloses comes from its winding
+  // numbers (WindingSolid): parts inside other parts are no target, sheets become plates of
+  // this half thickness (in finest edges), holes get w = 1/2 caps.
+  bool winding_solid = false;
+  double sheet_half_thickness_edges = 0.75;
 };
 
 struct StageTiming {
@@ -66,6 +71,8 @@ struct PipelineStats {
   int stuck = 0;
   int still_moving = 0;          // not arrived, not stuck: the step cap or the stall ended the run
   bool compress_stalled = false;  // the stall rule (CompressParams::stall_steps) ended the run
+  int64_t solid_internal_triangles = 0;  // MeshOptions::winding_solid: input triangles inside the solid
+  int64_t solid_sheet_triangles = 0;     // ... and sheets, meshed as plates
   double max_distance_left = 0.0;
   double mean_distance_left = 0.0;
   double min_height_ratio = 1.0;

@@ -138,14 +138,16 @@ void WindingNumbers::exact(const Vec3& p, std::span<double> w) const {
   for (double& x : w) x *= 0.25 * std::numbers::inv_pi;
 }
 
-void WindingNumbers::fast(const Vec3& p, std::span<double> w) const {
+void WindingNumbers::fast(const Vec3& p, std::span<double> w) const { fast(p, w, impl_->params.beta); }
+
+void WindingNumbers::fast(const Vec3& p, std::span<double> w, double beta) const {
   const Impl& m = *impl_;
-  if (m.params.beta <= 0.0 || m.first_child.empty()) {
+  if (beta <= 0.0 || m.first_child.empty()) {
     exact(p, w);
     return;
   }
   std::fill(w.begin(), w.end(), 0.0);
-  const double beta2 = m.params.beta * m.params.beta;
+  const double beta2 = beta * beta;
   int32_t stack[128];
   int top = 0;
   stack[top++] = 0;

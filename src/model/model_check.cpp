@@ -365,8 +365,9 @@ ModelCheck check_model(BoundaryModel& model, const ModelCheckOptions& options) {
     std::stable_partition(by_blame.begin(), by_blame.end(), [](const RegionFacts& r) { return r.id != 0; });
     for (const RegionFacts& region : by_blame) {
       if (!region.closed())
-        throw InvalidInput(fmt::format("{}: the boundary of {} is not closed: {} open edge(s)", model.source,
-                                       region_label(model, region.id), region.open_edges));
+        throw InvalidInput(fmt::format("{}: the boundary of {} is not closed: {} open edge(s); pass --allow-open to "
+                                       "mesh the solid its winding numbers give",
+                                       model.source, region_label(model, region.id), region.open_edges));
     }
     for (const RegionFacts& region : by_blame) {
       if (!region.oriented())

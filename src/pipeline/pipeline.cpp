@@ -25,6 +25,7 @@
 #include "tetpress/face_pairs.hpp"
 #include "tetpress/improve.hpp"
 #include "tetpress/junction_curves.hpp"
+#include "tetpress/winding_solid.hpp"
 
 namespace tetpress {
 namespace {
@@ -79,25 +80,6 @@ void label_grid_tets(TetMesh& mesh, const BoundaryDistance& distance) {
     mesh.tet_region[t] = count == 4 ? 1 : (count == 0 ? 3 : 2);
   }
   mesh.region_names = {{1, "inside"}, {2, "crossing"}, {3, "outside"}};
-}
-
-// The triangles of `model` with the exterior on one side, as one region 1 (outward normals).
-BoundaryModel outer_boundary(const BoundaryModel& model) {
-  BoundaryModel hull;
-  hull.vertices = model.vertices;
-  hull.source = model.source;
-  hull.region_names = {{0, "exterior"}, {1, "model"}};
-  hull.patches = {{"outer boundary", {1, 0}}};
-  for (std::size_t t = 0; t < model.triangles.size(); ++t) {
-    const RegionPair& pair = model.triangle_regions[t];
-    if (pair.from != 0 && pair.to != 0) continue;
-    Triangle triangle = model.triangles[t];
-    if (pair.from == 0) std::swap(triangle[1], triangle[2]);  // make it point out of M
-    hull.triangles.push_back(triangle);
-    hull.triangle_regions.push_back({1, 0});
-    hull.triangle_patch.push_back(0);
-  }
-  return hull;
 }
 
 // Labels each tet with the model region containing its centroid (at least 1: a tet whose
@@ -420,13 +402,34 @@ class PipelineRun {
     hull_ = outer_boundary(model_);
     const StageClock clock(stats_, "hull distance");
     hull_distance_.emplace(hull_);
+    if (options_.winding_solid) winding_solid();
+  }
+
+  // The solid of an open or self-intersecting model (MeshOptions::winding_solid).
+  void winding_solid() {
+    WindingSolidParams params;
+    params.sheet_half_thickness = options_.sheet_half_thickness_edges * stats_.finest_edge_length;
+    params.gradient_step = 0.25 * stats_.finest_edge_length;
+    solid_.emplace(hull_, params);
+    const WindingSolidStats s = solid_->stats();
+    stats_.solid_internal_triangles = s.internal;
+    stats_.solid_sheet_triangles = s.sheet;
+    if (s.internal > 0)
+      spdlog::warn("{}: {} triangles lie inside the solid that the winding numbers give (self-intersections): they "
+                   "are not meshed as boundary",
+                   model_.source, s.internal);
+    if (s.sheet > 0)
+      spdlog::warn("{}: {} triangles enclose nothing (sheets): meshed as plates {:.3g} thick", model_.source, s.sheet,
+                   2.0 * params.sheet_half_thickness);
+  }
+  double hull_signed_distance(const Vec3& p) const {
+    if (solid_) return solid_->target(p).signed_distance;
+    const NearestResult nearest = hull_distance_->nearest(p);
+    return nearest.region != 0 ? -nearest.distance : nearest.distance;
   }
 
   DMesh build_dmesh_stage() {
-    const auto signed_distance = [&](const Vec3& p) {
-      const NearestResult nearest = hull_distance_->nearest(p);
-      return nearest.region != 0 ? -nearest.distance : nearest.distance;
-    };
+    const auto signed_distance = [&](const Vec3& p) { return hull_signed_distance(p); };
     report(progress_, "dmesh", 0.0);
     DMesh dmesh;
     {
@@ -492,6 +495,10 @@ class PipelineRun {
     {
       const StageClock clock(stats_, "compress");
       BoundaryQueryFn boundary = [&](int32_t, const Vec3& p) {
+        if (solid_) {
+          const SolidTarget target = solid_->target(p);
+          return BoundaryTarget{target.closest, target.signed_distance};
+        }
         const NearestResult nearest = hull_distance_->nearest(p);
         return BoundaryTarget{nearest.closest, nearest.region != 0 ? -nearest.distance : nearest.distance};
       };
@@ -547,6 +554,10 @@ class PipelineRun {
       }
     }
     constraints.target = [this](int32_t, const Vec3& p) {
+      if (solid_) {
+        const SolidTarget target = solid_->target(p);
+        return ConstraintPoint{target.closest, target.normal};
+      }
       const NearestResult nearest = hull_distance_->closest(p);
       const Triangle& t = hull_.triangles[static_cast<std::size_t>(nearest.triangle)];
       const auto& x = hull_.vertices;
@@ -615,6 +626,7 @@ class PipelineRun {
   std::optional<BoundaryDistance> distance_;
   BoundaryModel hull_;
   std::optional<BoundaryDistance> hull_distance_;
+  std::optional<WindingSolid> solid_;  // MeshOptions::winding_solid
   std::optional<RegionTargets> targets_;
 };
 

@@ -9,10 +9,10 @@ add_executable(test_mesh_models test_mesh_models.cpp)
 target_include_directories(test_mesh_models PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(test_mesh_models PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main tetpress_flags)
 target_compile_definitions(test_mesh_models PRIVATE TETPRESS_DATA_DIR="${TETPRESS_DATA_DIR}"
-  TETPRESS_BINARY="$<TARGET_FILE:tetpress>" TETPRESS_TETQUALITY="${PROJECT_SOURCE_DIR}/../shared/tools/tetquality")
+  TETPRESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TETPRESS_BINARY="$<TARGET_FILE:tetpress>" TETPRESS_TETQUALITY="${PROJECT_SOURCE_DIR}/../shared/tools/tetquality")
 add_dependencies(test_mesh_models tetpress)
-gtest_discover_tests(test_mesh_models TEST_FILTER "-*MeshModelsFine*:*MeshLevelsFine*" PROPERTIES LABELS regression TIMEOUT 600)
-gtest_discover_tests(test_mesh_models TEST_FILTER "*MeshModelsFine*:*MeshLevelsFine*" TEST_SUFFIX ".slow" PROPERTIES LABELS slow TIMEOUT 1800)
+gtest_discover_tests(test_mesh_models TEST_FILTER "-*MeshModelsFine*:*MeshLevelsFine*:*MeshDirtyFine*" PROPERTIES LABELS regression TIMEOUT 600)
+gtest_discover_tests(test_mesh_models TEST_FILTER "*MeshModelsFine*:*MeshLevelsFine*:*MeshDirtyFine*" TEST_SUFFIX ".slow" PROPERTIES LABELS slow TIMEOUT 1800)
 
 # The report's per-region quality and per-interface fidelity, judged by tetquality.
 tetpress_test(report_regions SOURCES test_report_regions.cpp DEPS nlohmann_json::nlohmann_json LABELS regression)

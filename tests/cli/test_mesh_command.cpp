@@ -86,6 +86,7 @@ TEST(MeshCommand, OpenSurfaceIsRefusedNamingTheRegionAndTheOpenEdges) {
   const auto input = dir.write("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n");
   const auto out = dir.file("out.msh");
   expect_refused_without_output({input.string(), "-o", out.string(), "--stop-after", "grid"}, out, "3 open edge");
+  expect_refused_without_output({input.string(), "-o", out.string(), "--stop-after", "grid"}, out, "--allow-open");
 }
 
 TEST(MeshCommand, BadInputLeavesNoOutputFile) {

@@ -114,6 +114,99 @@ INSTANTIATE_TEST_SUITE_P(LevelSweepFine, MeshLevelsFine,
                                            MeshCase{"spot", "", 18}, MeshCase{"spot", "", 19}),
                          case_name);
 
+// Open and self-intersecting models with --allow-open --allow-self-intersections (issue 11):
+// the solid their winding numbers give. Judged by tetquality against the input, and a holed
+// copy also against its closed original.
+struct DirtyCase {
+  std::string name;
+  std::string input;            // under the data directory, or "holes:MODEL" (3 holes of 4% cut from single/MODEL.obj)
+  double max_input_to_mesh = 1.0;  // finest edges; more where triangles lie inside the solid
+};
+
+void mesh_dirty_and_judge(const DirtyCase& c) {
+  const ScratchDir dir("dirty");
+  std::string input = data_dir + "/" + c.input;
+  std::string closed_original;
+  if (c.input.starts_with("holes:")) {
+    closed_original = data_dir + "/single/" + c.input.substr(6) + ".obj";
+    input = dir.file("holed.obj").string();
+    const ProcessResult cut =
+        run_process("/usr/bin/python3", std::vector<std::string>{std::string(TETPRESS_SOURCE_DIR) + "/bench/dirty/make_holes.py",
+                                                                 closed_original, input, "--holes", "3", "--diameter", "0.04"});
+    ASSERT_EQ(cut.exit_status, 0) << cut.err;
+  }
+  const auto out = dir.file("mesh.msh");
+  const auto report_path = dir.file("report.json");
+  // Without the flags: refused in one line naming the flag that accepts the model.
+  const ProcessResult refused = run_tetpress({input, "-o", out.string(), "-q"});
+  EXPECT_EQ(refused.exit_status, 2);
+  EXPECT_NE(refused.err.find("--allow-"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  const ProcessResult run = run_tetpress({input, "-o", out.string(), "--report", report_path.string(), "-q", "-e", "1%",
+                                          "--allow-open", "--allow-self-intersections"});
+  ASSERT_EQ(run.exit_status, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(report_path));
+  EXPECT_TRUE(report["winding_solid"]["used"].get<bool>());
+  const double finest_edge = report["options"]["finest_edge_length"].get<double>();
+  // A plate's boundary lies at a constant distance from its sheet, where the evaluator's
+  // certificate refines the whole surface: a smaller sample budget keeps it to seconds.
+  const std::vector<std::string> budget{"--max-samples", "200000"};
+  std::vector<std::string> judge_args{out.string(), "--surface", input};
+  judge_args.insert(judge_args.end(), budget.begin(), budget.end());
+  const ProcessResult judged = run_process(TETPRESS_TETQUALITY, judge_args);
+  ASSERT_EQ(judged.exit_status, 0) << judged.err;
+  const nlohmann::json q = nlohmann::json::parse(judged.out);
+  expect_valid_and_conforming(q);
+  EXPECT_GE(q["min_dihedral_deg"].get<double>(), 24.0);
+  EXPECT_LE(q["max_dihedral_deg"].get<double>(), 131.0);
+  // No spurious solid; every input triangle (but those inside the solid) covered.
+  const double mesh_to_input = q["distance"]["mesh_to_ref"]["hausdorff"].get<double>() / finest_edge;
+  const double input_to_mesh = q["distance"]["ref_to_mesh"]["hausdorff"].get<double>() / finest_edge;
+  EXPECT_LE(mesh_to_input, 5.0);
+  EXPECT_LE(input_to_mesh, c.max_input_to_mesh);
+  std::cout << c.name << ": " << q["n_tets"] << " tets, dihedral " << q["min_dihedral_deg"] << " .. "
+            << q["max_dihedral_deg"] << ", Hausdorff/edge mesh->input " << mesh_to_input << ", input->mesh "
+            << input_to_mesh;
+  if (!closed_original.empty()) {
+    // The holes capped where the surface evidently continues: close to the closed original.
+    const ProcessResult facts = run_tetpress({"info", closed_original});
+    ASSERT_EQ(facts.exit_status, 0) << facts.err;
+    const double volume = nlohmann::json::parse(facts.out)["regions"][1]["enclosed_volume"].get<double>();
+    EXPECT_NEAR(q["total_volume"].get<double>(), volume, 0.01 * volume);
+    std::vector<std::string> against_args{out.string(), "--surface", closed_original};
+    against_args.insert(against_args.end(), budget.begin(), budget.end());
+    const ProcessResult against = run_process(TETPRESS_TETQUALITY, against_args);
+    ASSERT_EQ(against.exit_status, 0) << against.err;
+    const double to_closed = nlohmann::json::parse(against.out)["distance"]["hausdorff"].get<double>() / finest_edge;
+    EXPECT_LE(to_closed, 2.0);
+    std::cout << ", to the closed original " << to_closed << ", volume error "
+              << q["total_volume"].get<double>() / volume - 1.0;
+  }
+  std::cout << ", " << report["total_seconds"] << " s\n";
+}
+
+class MeshDirty : public ::testing::TestWithParam<DirtyCase> {};
+TEST_P(MeshDirty, GiveTheSolidTheyEnclose) { mesh_dirty_and_judge(GetParam()); }
+const auto dirty_name = [](const auto& param) { return param.param.name; };
+
+// Flat sheets (plates), a self-intersecting model (triangles inside the solid lie up to 1.35
+// finest edges from its boundary), a closed model with holes.
+INSTANTIATE_TEST_SUITE_P(OnePercent, MeshDirty,
+                         ::testing::Values(DirtyCase{"woody", "dirty/woody.obj"},
+                                           DirtyCase{"alligator", "dirty/alligator.obj"},
+                                           DirtyCase{"cow", "single/cow.obj", 1.5}, DirtyCase{"spot_holes", "holes:spot"}),
+                         dirty_name);
+
+// Larger ones (25-140 s each): `ctest -L slow`. Ogre's inner parts lie up to 5 finest edges
+// inside its solid.
+class MeshDirtyFine : public ::testing::TestWithParam<DirtyCase> {};
+TEST_P(MeshDirtyFine, GiveTheSolidTheyEnclose) { mesh_dirty_and_judge(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(OnePercent, MeshDirtyFine,
+                         ::testing::Values(DirtyCase{"beast", "dirty/beast.obj", 1.5}, DirtyCase{"ogre", "dirty/ogre.obj", 5.5},
+                                           DirtyCase{"fandisk_holes", "holes:fandisk"}, DirtyCase{"homer_holes", "holes:homer"}),
+                         dirty_name);
+
 TEST(MeshDirtyInput, CowIsRefusedWithAClearMessage) {
   const ScratchDir dir("cow");
   const auto out = dir.file("cow.msh");

@@ -220,6 +220,16 @@ TEST_P(Models, SidesMatchWindingNumbers) {
     }
   }
   EXPECT_LT(max_err, 1e-3) << GetParam().name;
+  // The coarse first look of WindingSolid (beta = 2, decided when |w - 1/2| > 0.1) must stay
+  // well inside its margin (measured: at most 7.6e-3 here; 4.0e-2 at beta = 1.5).
+  double coarse_err = 0.0;
+  for (std::size_t i = 0; i < pts.size(); i += 200) {
+    w.fast(pts[i], fast, 2.0);
+    w.exact(pts[i], exact);
+    for (std::size_t r = 0; r < fast.size(); ++r) coarse_err = std::max(coarse_err, std::abs(fast[r] - exact[r]));
+  }
+  EXPECT_LT(coarse_err, 0.02) << GetParam().name;
+  std::printf("[ %s ] winding max |fast - exact| at beta 2: %.2e\n", GetParam().name.c_str(), coarse_err);
   std::printf("[ %s ] %d/%d sides differ from hierarchical winding, %d ambiguous; winding "
               "max |fast - exact| = %.2e\n",
               GetParam().name.c_str(), wrong.load(), checked.load(), ambiguous.load(), max_err);

@@ -1,0 +1,81 @@
+// The solid that an open or self-intersecting surface evidently encloses, from its winding
+// numbers: the side, the distance to that solid's boundary and the point there to aim for.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "tetpress/boundary_model.hpp"
+#include "tetpress/distance.hpp"
+
+namespace tetpress {
+
+// What a triangle of the surface is to the solid, by the mean winding number of its two sides
+// (w beside the triangle is that mean -+ 1/2 on its outer / inner side):
+//   bounding: the 1/2 level lies between its sides (a closed surface's triangle: mean 1/2);
+//   internal: both sides are inside (mean >= internal_from: a part of a self-intersecting
+//             surface inside another part, mean 3/2);
+//   sheet:    it encloses nothing (mean < sheet_below: a stray or flat sheet, mean 0).
+enum class TriangleRole : uint8_t { bounding, internal, sheet };
+
+struct WindingSolidParams {
+  double sheet_below = 0.2;     // a mean winding number below this makes a sheet
+  double internal_from = 0.95;  // ... from this on, an internal triangle
+  // Sheets are meshed as plates of this half thickness (model units; > 0), since a user who
+  // gives a sheet wants it covered; the plates join the solid.
+  double sheet_half_thickness = 0.0;
+  // Over a hole (the nearest bounding point on an open edge) the target is the w = 1/2 level
+  // set, reached by Newton steps on w with central differences of this step (> 0).
+  double gradient_step = 0.0;
+  WindingParams winding;
+};
+
+struct WindingSolidStats {
+  int64_t bounding = 0, internal = 0, sheet = 0;
+  int64_t open_edges = 0;  // edges of one triangle (hole rims)
+};
+
+struct SolidTarget {
+  double signed_distance = 0.0;  // < 0 inside the solid
+  Vec3 closest;                  // the nearest point found on the solid's boundary
+  Vec3 normal;                   // the boundary's outward unit normal there
+  bool on_cap = false;           // closest lies on a hole's w = 1/2 cap
+};
+
+// Built from a one-region surface (region pair {1, 0}, outward normals, as outer_boundary()
+// gives). Immutable after construction; every query is const and thread-safe.
+class WindingSolid {
+ public:
+  WindingSolid(const BoundaryModel& surface, const WindingSolidParams& params);
+  ~WindingSolid();
+  WindingSolid(WindingSolid&&) noexcept;
+  WindingSolid& operator=(WindingSolid&&) noexcept;
+
+  SolidTarget target(const Vec3& p) const;
+  bool inside(const Vec3& p) const;
+  double winding_number(const Vec3& p) const;  // of the bounding and internal triangles
+  const std::vector<TriangleRole>& roles() const;  // per surface triangle
+  WindingSolidStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The holes of a surface: the loops of its open edges (edges of one triangle), as connected
+// sets of such edges, with their perimeters, longest first.
+struct HoleFacts {
+  std::vector<double> perimeters;
+};
+HoleFacts hole_facts(const BoundaryModel& surface);
+
+// The volume inside `solid`, estimated by its cells^3 cell centres over `box` (a cell centre
+// stands for its cell; the error is about the boundary area times a cell side).
+double winding_volume(const WindingSolid& solid, const Box3& box, int cells);
+
+// Per triangle of a one-region surface: the mean of the winding numbers of all its triangles
+// on its two sides (evaluated just off its centroid), as the roles above read it.
+std::vector<double> mean_side_winding(const BoundaryModel& surface, const WindingParams& params = {});
+
+}  // namespace tetpress

@@ -1,0 +1,305 @@
+// The solid of an open or self-intersecting surface: triangle roles from the winding numbers
+// of their sides, the union of the winding solid and the sheets' plates, caps over holes.
+#include "tetpress/winding_solid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include "tetpress/errors.hpp"
+#include "tetpress/union_find.hpp"
+
+namespace tetpress {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kCoarseBeta = 2.0;
+constexpr double kCoarseMargin = 0.1;
+
+BoundaryModel subset(const BoundaryModel& surface, const std::vector<int32_t>& triangles) {
+  BoundaryModel part;
+  part.vertices = surface.vertices;
+  part.source = surface.source;
+  part.region_names = surface.region_names;
+  part.patches = {{"part", {1, 0}}};
+  for (const int32_t t : triangles) {
+    part.triangles.push_back(surface.triangles[static_cast<std::size_t>(t)]);
+    part.triangle_regions.push_back({1, 0});
+    part.triangle_patch.push_back(0);
+  }
+  return part;
+}
+
+Vec3 unit_normal(const BoundaryModel& surface, std::size_t t) {
+  const Triangle& tri = surface.triangles[t];
+  return normalized(triangle_area_vector(surface.vertices[static_cast<std::size_t>(tri[0])],
+                                         surface.vertices[static_cast<std::size_t>(tri[1])],
+                                         surface.vertices[static_cast<std::size_t>(tri[2])]));
+}
+
+// Per triangle, bit k set when its edge k (corners k, k+1) belongs to no other triangle.
+std::vector<uint8_t> open_edge_bits(const BoundaryModel& surface) {
+  struct EdgeUse {
+    int32_t a, b, triangle, edge;
+  };
+  std::vector<EdgeUse> uses;
+  uses.reserve(3 * surface.triangles.size());
+  for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
+    const Triangle& tri = surface.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const int32_t u = tri[static_cast<std::size_t>(k)], v = tri[static_cast<std::size_t>((k + 1) % 3)];
+      uses.push_back({std::min(u, v), std::max(u, v), static_cast<int32_t>(t), k});
+    }
+  }
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+    return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.triangle < y.triangle);
+  });
+  std::vector<uint8_t> bits(surface.triangles.size(), 0);
+  for (std::size_t i = 0; i < uses.size();) {
+    std::size_t j = i;
+    while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b) ++j;
+    if (j - i == 1) bits[static_cast<std::size_t>(uses[i].triangle)] |= static_cast<uint8_t>(1u << uses[i].edge);
+    i = j;
+  }
+  return bits;
+}
+
+}  // namespace
+
+std::vector<double> mean_side_winding(const BoundaryModel& surface, const WindingParams& params) {
+  const WindingNumbers winding(surface, params);
+  std::vector<double> mean(surface.triangles.size(), 0.0);
+  tbb::parallel_for(std::size_t{0}, surface.triangles.size(), [&](std::size_t t) {
+    const Triangle& tri = surface.triangles[t];
+    const Vec3& a = surface.vertices[static_cast<std::size_t>(tri[0])];
+    const Vec3& b = surface.vertices[static_cast<std::size_t>(tri[1])];
+    const Vec3& c = surface.vertices[static_cast<std::size_t>(tri[2])];
+    const Vec3 area = triangle_area_vector(a, b, c);
+    const double len = norm(area);
+    if (!(len > 0.0)) {  // no sides: as a closed surface's triangle
+      mean[t] = 0.5;
+      return;
+    }
+    const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
+    const Vec3 offset = (1e-4 * longest / len) * area;
+    const Vec3 centroid = (a + b + c) / 3.0;
+    std::vector<double> w(static_cast<std::size_t>(winding.region_slots()));
+    winding.fast(centroid + offset, w);
+    const double outer = w[1];
+    winding.fast(centroid - offset, w);
+    mean[t] = 0.5 * (outer + w[1]);
+  });
+  return mean;
+}
+
+struct WindingSolid::Impl {
+  WindingSolidParams params;
+  std::vector<TriangleRole> roles;
+  WindingSolidStats stats;
+  std::optional<WindingNumbers> winding;     // bounding + internal triangles
+  std::optional<BoundaryDistance> bounding;  // the targets
+  std::vector<int32_t> bounding_triangle;    // its triangles in the surface
+  std::vector<uint8_t> rim_edges;            // per bounding triangle: open_edge_bits
+  std::vector<uint8_t> rim_corners;          // per bounding triangle: bit k when corner k is on an open edge
+  std::vector<Vec3> bounding_normal;
+  std::optional<BoundaryDistance> sheets;
+  std::vector<Vec3> sheet_normal;
+
+  double w(const Vec3& p) const {
+    if (!winding) return 0.0;
+    double values[2] = {0.0, 0.0};
+    winding->fast(p, std::span<double>(values, 2));
+    return values[1];
+  }
+  // w(p) >= 1/2, first at a coarse beta (the second-order field at beta = 2 is within 8e-3
+  // of the exact sums on the shared models' test points), at the set beta only near 1/2.
+  bool inside_winding(const Vec3& p) const {
+    if (!winding) return false;
+    double values[2] = {0.0, 0.0};
+    winding->fast(p, std::span<double>(values, 2), kCoarseBeta);
+    if (std::abs(values[1] - 0.5) > kCoarseMargin) return values[1] > 0.5;
+    return w(p) >= 0.5;
+  }
+  Vec3 gradient(const Vec3& p) const {
+    const double h = params.gradient_step;
+    Vec3 g;
+    for (int axis = 0; axis < 3; ++axis) {
+      Vec3 e;
+      e[axis] = h;
+      g[axis] = (w(p + e) - w(p - e)) / (2.0 * h);
+    }
+    return g;
+  }
+  // Newton steps from p to the w = 1/2 level set, each at most max_step long; nullopt when
+  // they do not get there.
+  std::optional<std::pair<Vec3, Vec3>> onto_level_set(const Vec3& p, double max_step) const {
+    Vec3 q = p;
+    for (int iteration = 0; iteration < 8; ++iteration) {
+      const double f = w(q) - 0.5;
+      const Vec3 g = gradient(q);
+      const double g2 = squared_norm(g);
+      if (!(g2 > 0.0)) return std::nullopt;
+      if (std::abs(f) < 1e-4) return std::pair{q, (-1.0 / std::sqrt(g2)) * g};
+      Vec3 step = (f / g2) * g;
+      const double len = norm(step);
+      if (len > max_step) step = (max_step / len) * step;
+      q -= step;
+    }
+    return std::abs(w(q) - 0.5) < 1e-3 ? std::optional(std::pair{q, -1.0 * normalized(gradient(q))}) : std::nullopt;
+  }
+  bool on_rim(std::size_t k, const TriangleFeature& feature) const {
+    switch (feature.kind) {
+      case FeatureKind::face: return false;
+      case FeatureKind::edge: return (rim_edges[k] >> feature.index) & 1;
+      case FeatureKind::vertex: return (rim_corners[k] >> feature.index) & 1;
+    }
+    return false;
+  }
+};
+
+WindingSolid::WindingSolid(const BoundaryModel& surface, const WindingSolidParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.params = params;
+  if (params.sheet_half_thickness < 0.0 || !std::isfinite(params.sheet_half_thickness))
+    throw InvalidInput("winding solid: sheet_half_thickness must be >= 0");
+  for (const RegionPair& pair : surface.triangle_regions)
+    if (pair.from != 1 || pair.to != 0) throw InvalidInput("winding solid: the surface must separate region 1 from 0");
+  const std::vector<double> mean = mean_side_winding(surface, params.winding);
+  m.roles.resize(surface.triangles.size());
+  std::vector<int32_t> solid, sheet;
+  for (std::size_t t = 0; t < mean.size(); ++t) {
+    const TriangleRole role = mean[t] < params.sheet_below     ? TriangleRole::sheet
+                              : mean[t] >= params.internal_from ? TriangleRole::internal
+                                                                : TriangleRole::bounding;
+    m.roles[t] = role;
+    if (role == TriangleRole::bounding) m.bounding_triangle.push_back(static_cast<int32_t>(t));
+    if (role != TriangleRole::sheet) solid.push_back(static_cast<int32_t>(t));
+    if (role == TriangleRole::sheet) sheet.push_back(static_cast<int32_t>(t));
+    ++(role == TriangleRole::bounding ? m.stats.bounding : role == TriangleRole::internal ? m.stats.internal : m.stats.sheet);
+  }
+  const std::vector<uint8_t> open = open_edge_bits(surface);
+  std::vector<uint8_t> rim_vertex(surface.vertices.size(), 0);
+  for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      if (!((open[t] >> k) & 1)) continue;
+      ++m.stats.open_edges;
+      rim_vertex[static_cast<std::size_t>(surface.triangles[t][static_cast<std::size_t>(k)])] = 1;
+      rim_vertex[static_cast<std::size_t>(surface.triangles[t][static_cast<std::size_t>((k + 1) % 3)])] = 1;
+    }
+  }
+  if (!solid.empty()) m.winding.emplace(subset(surface, solid), params.winding);
+  if (!m.bounding_triangle.empty()) {
+    m.bounding.emplace(subset(surface, m.bounding_triangle));
+    for (const int32_t t : m.bounding_triangle) {
+      const auto u = static_cast<std::size_t>(t);
+      m.rim_edges.push_back(open[u]);
+      uint8_t corners = 0;
+      for (int k = 0; k < 3; ++k)
+        if (rim_vertex[static_cast<std::size_t>(surface.triangles[u][static_cast<std::size_t>(k)])]) corners |= static_cast<uint8_t>(1u << k);
+      m.rim_corners.push_back(corners);
+      m.bounding_normal.push_back(unit_normal(surface, u));
+    }
+  }
+  if (!sheet.empty() && params.sheet_half_thickness > 0.0) {
+    m.sheets.emplace(subset(surface, sheet));
+    for (const int32_t t : sheet) m.sheet_normal.push_back(unit_normal(surface, static_cast<std::size_t>(t)));
+  }
+}
+
+WindingSolid::~WindingSolid() = default;
+WindingSolid::WindingSolid(WindingSolid&&) noexcept = default;
+WindingSolid& WindingSolid::operator=(WindingSolid&&) noexcept = default;
+
+double WindingSolid::winding_number(const Vec3& p) const { return impl_->w(p); }
+
+bool WindingSolid::inside(const Vec3& p) const {
+  const Impl& m = *impl_;
+  if (m.inside_winding(p)) return true;
+  return m.sheets && m.sheets->any_within(p, m.params.sheet_half_thickness);
+}
+
+SolidTarget WindingSolid::target(const Vec3& p) const {
+  const Impl& m = *impl_;
+  SolidTarget best;
+  best.signed_distance = kInf;
+  if (m.bounding) {
+    const NearestResult r = m.bounding->closest(p);
+    if (r.triangle >= 0) {
+      const auto k = static_cast<std::size_t>(r.triangle);
+      const double sign = m.inside_winding(p) ? -1.0 : 1.0;
+      best = {sign * r.distance, r.closest, m.bounding_normal[k], false};
+      if (m.params.gradient_step > 0.0 && m.on_rim(k, r.feature)) {
+        if (const auto cap = m.onto_level_set(p, std::max(r.distance, m.params.gradient_step))) {
+          const double d = norm(cap->first - p);
+          if (d < r.distance) best = {sign * d, cap->first, cap->second, true};
+        }
+      }
+    }
+  }
+  if (m.sheets) {
+    const NearestResult r = m.sheets->closest(p);
+    if (r.triangle >= 0) {
+      const double half = m.params.sheet_half_thickness;
+      Vec3 out = p - r.closest;
+      const double len = norm(out);
+      out = len > 0.0 ? (1.0 / len) * out : m.sheet_normal[static_cast<std::size_t>(r.triangle)];
+      const double s = r.distance - half;
+      if (s < best.signed_distance) best = {s, r.closest + half * out, out, false};
+    }
+  }
+  return best;
+}
+
+HoleFacts hole_facts(const BoundaryModel& surface) {
+  const std::vector<uint8_t> open = open_edge_bits(surface);
+  UnionFind loops(surface.vertices.size());
+  std::vector<std::pair<int32_t, double>> edges;  // (a vertex, length) per open edge
+  for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      if (!((open[t] >> k) & 1)) continue;
+      const int32_t a = surface.triangles[t][static_cast<std::size_t>(k)];
+      const int32_t b = surface.triangles[t][static_cast<std::size_t>((k + 1) % 3)];
+      loops.unite(a, b);
+      edges.emplace_back(a, norm(surface.vertices[static_cast<std::size_t>(a)] - surface.vertices[static_cast<std::size_t>(b)]));
+    }
+  }
+  std::map<int32_t, double> perimeter;
+  for (const auto& [a, length] : edges) perimeter[loops.find(a)] += length;
+  HoleFacts facts;
+  for (const auto& [root, length] : perimeter) facts.perimeters.push_back(length);
+  std::sort(facts.perimeters.begin(), facts.perimeters.end(), std::greater<>());
+  return facts;
+}
+
+double winding_volume(const WindingSolid& solid, const Box3& box, int cells) {
+  if (cells < 1) throw InvalidInput("winding volume: cells must be >= 1");
+  if (box.empty()) return 0.0;
+  const Vec3 size = box.size();
+  const auto n = static_cast<std::size_t>(cells);
+  const int64_t inside = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n * n * n, 1024), int64_t{0},
+      [&](const auto& r, int64_t count) {
+        for (std::size_t c = r.begin(); c < r.end(); ++c) {
+          const Vec3 p = box.min + Vec3{size.x * ((static_cast<double>(c % n) + 0.5) / cells),
+                                        size.y * ((static_cast<double>((c / n) % n) + 0.5) / cells),
+                                        size.z * ((static_cast<double>(c / (n * n)) + 0.5) / cells)};
+          count += solid.inside(p) ? 1 : 0;
+        }
+        return count;
+      },
+      [](int64_t a, int64_t b) { return a + b; });
+  return static_cast<double>(inside) * (size.x * size.y * size.z) / static_cast<double>(n * n * n);
+}
+
+const std::vector<TriangleRole>& WindingSolid::roles() const { return impl_->roles; }
+WindingSolidStats WindingSolid::stats() const { return impl_->stats; }
+
+}  // namespace tetpress
