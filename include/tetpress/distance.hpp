@@ -117,6 +117,8 @@ class BoundaryDistance {
   // nearest() and nearest_between() without the side: region is -1. For callers that need
   // only the closest point (projections), which the side test would cost several times over.
   NearestResult closest(const Vec3& p) const;
+  // nearest() without the winding numbers: region -1 where the pseudo-normals leave it ambiguous.
+  NearestResult nearest_by_pseudo_normals(const Vec3& p) const;
   NearestResult closest_between(const Vec3& p, int32_t a, int32_t b) const;
   // The nearest point on the triangles whose unordered region pair is {a, b}.
   NearestResult nearest_between(const Vec3& p, int32_t a, int32_t b) const;

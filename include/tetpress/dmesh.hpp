@@ -62,7 +62,13 @@ namespace tetpress {
 // Called concurrently from several threads; must be a pure function of its argument.
 using SignedDistanceFn = std::function<double(const Vec3&)>;
 
+// The nearest point of the model's boundary to a point (same calling rules as phi).
+using ClosestPointFn = std::function<Vec3(const Vec3&)>;
+
 struct DMeshParams {
+  // Where the compression will land a vertex near the boundary: this function when set (the
+  // point its boundary queries give), else x - phi(x) grad phi / |grad phi| by central differences.
+  ClosestPointFn landing;
   // f in (0, 1): every edge from an enveloped vertex lies at least this fraction inside the
   // model (in linear interpolation of phi along the edge). Dimensionless. Paper: 25%.
   double envelope_fraction = 0.25;

@@ -52,8 +52,13 @@ class WindingSolid {
   WindingSolid(WindingSolid&&) noexcept;
   WindingSolid& operator=(WindingSolid&&) noexcept;
 
+  // The nearest boundary point found and the side of p: from the pseudo-normals of the
+  // bounding triangles where they are clean (no crossing, no open edge, no other role around),
+  // else from w >= 1/2.
   SolidTarget target(const Vec3& p) const;
-  bool inside(const Vec3& p) const;
+  // target() without the side where it needs none (no plates): signed_distance >= 0 then.
+  SolidTarget nearest_point(const Vec3& p) const;
+  bool inside(const Vec3& p) const;  // w >= 1/2, or within a plate
   double winding_number(const Vec3& p) const;  // of the bounding and internal triangles
   const std::vector<TriangleRole>& roles() const;  // per surface triangle
   WindingSolidStats stats() const;

@@ -524,6 +524,18 @@ NearestResult BoundaryDistance::nearest(const Vec3& p) const {
   return out;
 }
 
+NearestResult BoundaryDistance::nearest_by_pseudo_normals(const Vec3& p) const {
+  const Impl& m = *impl_;
+  const Candidate c = m.search(p, -1);
+  NearestResult out;
+  out.distance = c.triangle < 0 ? inf : std::sqrt(c.d2);
+  out.closest = c.r.closest;
+  out.triangle = c.triangle;
+  out.feature = c.r.feature;
+  out.region = c.triangle < 0 ? -1 : m.side(p, c.triangle, c.r);
+  return out;
+}
+
 NearestResult BoundaryDistance::closest(const Vec3& p) const {
   const Candidate c = impl_->search(p, -1);
   NearestResult out;

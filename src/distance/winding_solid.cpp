@@ -71,31 +71,53 @@ std::vector<uint8_t> open_edge_bits(const BoundaryModel& surface) {
   return bits;
 }
 
+// Per bounding triangle (`bounding`, from `surface`'s triangles `from`): 1 when it crosses no
+// triangle of the surface and has no open edge among the bounding ones.
+std::vector<uint8_t> clean_triangles(const BoundaryModel& surface, const BoundaryModel& bounding,
+                                     const std::vector<int32_t>& from) {
+  std::vector<uint8_t> crossing(surface.triangles.size(), 0);
+  const SelfIntersectionReport crossings = count_self_intersections(surface, std::numeric_limits<int>::max());
+  for (const auto& [a, b] : crossings.examples) {
+    crossing[static_cast<std::size_t>(a)] = 1;
+    crossing[static_cast<std::size_t>(b)] = 1;
+  }
+  const std::vector<uint8_t> open = open_edge_bits(bounding);
+  std::vector<uint8_t> clean(from.size(), 0);
+  for (std::size_t k = 0; k < from.size(); ++k) clean[k] = open[k] == 0 && !crossing[static_cast<std::size_t>(from[k])];
+  return clean;
+}
+
+}  // namespace
+
+namespace {
+
+// The mean winding number of the two sides of surface triangle t, at this beta (just off its
+// centroid).
+double side_mean(const WindingNumbers& winding, const BoundaryModel& surface, std::size_t t, double beta) {
+  const Triangle& tri = surface.triangles[t];
+  const Vec3& a = surface.vertices[static_cast<std::size_t>(tri[0])];
+  const Vec3& b = surface.vertices[static_cast<std::size_t>(tri[1])];
+  const Vec3& c = surface.vertices[static_cast<std::size_t>(tri[2])];
+  const Vec3 area = triangle_area_vector(a, b, c);
+  const double len = norm(area);
+  if (!(len > 0.0)) return 0.5;  // no sides: as a closed surface's triangle
+  const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
+  const Vec3 offset = (1e-4 * longest / len) * area;
+  const Vec3 centroid = (a + b + c) / 3.0;
+  // Across the triangle w jumps by 1 (its own solid angle goes from -2 pi to 2 pi), so the
+  // mean of the two sides is the inner side's value less 1/2, up to O(offset).
+  std::vector<double> w(static_cast<std::size_t>(winding.region_slots()));
+  winding.fast(centroid - offset, w, beta);
+  return w[1] - 0.5;
+}
+
 }  // namespace
 
 std::vector<double> mean_side_winding(const BoundaryModel& surface, const WindingParams& params) {
   const WindingNumbers winding(surface, params);
   std::vector<double> mean(surface.triangles.size(), 0.0);
-  tbb::parallel_for(std::size_t{0}, surface.triangles.size(), [&](std::size_t t) {
-    const Triangle& tri = surface.triangles[t];
-    const Vec3& a = surface.vertices[static_cast<std::size_t>(tri[0])];
-    const Vec3& b = surface.vertices[static_cast<std::size_t>(tri[1])];
-    const Vec3& c = surface.vertices[static_cast<std::size_t>(tri[2])];
-    const Vec3 area = triangle_area_vector(a, b, c);
-    const double len = norm(area);
-    if (!(len > 0.0)) {  // no sides: as a closed surface's triangle
-      mean[t] = 0.5;
-      return;
-    }
-    const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
-    const Vec3 offset = (1e-4 * longest / len) * area;
-    const Vec3 centroid = (a + b + c) / 3.0;
-    std::vector<double> w(static_cast<std::size_t>(winding.region_slots()));
-    winding.fast(centroid + offset, w);
-    const double outer = w[1];
-    winding.fast(centroid - offset, w);
-    mean[t] = 0.5 * (outer + w[1]);
-  });
+  tbb::parallel_for(std::size_t{0}, surface.triangles.size(),
+                    [&](std::size_t t) { mean[t] = side_mean(winding, surface, t, params.beta); });
   return mean;
 }
 
@@ -109,6 +131,24 @@ struct WindingSolid::Impl {
   std::vector<uint8_t> rim_edges;            // per bounding triangle: open_edge_bits
   std::vector<uint8_t> rim_corners;          // per bounding triangle: bit k when corner k is on an open edge
   std::vector<Vec3> bounding_normal;
+  // Clean boundary: a bounding triangle that crosses no other and has no open edge among the
+  // bounding ones; a vertex whose triangles are all clean bounding ones. The side of a point
+  // whose nearest bounding point lies inside a clean triangle, or on an edge or corner of
+  // clean vertices, is that of the pseudo-normals there: the segment to that point meets no
+  // other part of the solid's boundary, and the boundary is a clean surface around it.
+  std::vector<uint8_t> clean_triangle;   // per bounding triangle
+  std::vector<uint8_t> clean_vertex;     // per surface vertex
+  std::vector<Triangle> bounding_corners;  // per bounding triangle
+  bool clean_feature(std::size_t k, const TriangleFeature& feature) const {
+    const Triangle& t = bounding_corners[k];
+    const auto vertex_ok = [&](int corner) { return clean_vertex[static_cast<std::size_t>(t[static_cast<std::size_t>(corner)])] != 0; };
+    switch (feature.kind) {
+      case FeatureKind::face: return clean_triangle[k] != 0;
+      case FeatureKind::edge: return vertex_ok(feature.index) && vertex_ok((feature.index + 1) % 3);
+      case FeatureKind::vertex: return vertex_ok(feature.index);
+    }
+    return false;
+  }
   std::optional<BoundaryDistance> sheets;
   std::vector<Vec3> sheet_normal;
 
@@ -154,6 +194,7 @@ struct WindingSolid::Impl {
     }
     return std::abs(w(q) - 0.5) < 1e-3 ? std::optional(std::pair{q, -1.0 * normalized(gradient(q))}) : std::nullopt;
   }
+  SolidTarget target(const Vec3& p, bool side) const;
   bool on_rim(std::size_t k, const TriangleFeature& feature) const {
     switch (feature.kind) {
       case FeatureKind::face: return false;
@@ -172,7 +213,14 @@ WindingSolid::WindingSolid(const BoundaryModel& surface, const WindingSolidParam
     throw InvalidInput("winding solid: sheet_half_thickness must be >= 0");
   for (const RegionPair& pair : surface.triangle_regions)
     if (pair.from != 1 || pair.to != 0) throw InvalidInput("winding solid: the surface must separate region 1 from 0");
-  const std::vector<double> mean = mean_side_winding(surface, params.winding);
+  // The means at a coarse beta, again at the set one where they come near a threshold.
+  const WindingNumbers all(surface, params.winding);
+  std::vector<double> mean(surface.triangles.size());
+  tbb::parallel_for(std::size_t{0}, surface.triangles.size(), [&](std::size_t t) {
+    mean[t] = side_mean(all, surface, t, std::min(kCoarseBeta, params.winding.beta));
+    if (std::abs(mean[t] - params.sheet_below) < kCoarseMargin || std::abs(mean[t] - params.internal_from) < kCoarseMargin)
+      mean[t] = side_mean(all, surface, t, params.winding.beta);
+  });
   m.roles.resize(surface.triangles.size());
   std::vector<int32_t> solid, sheet;
   for (std::size_t t = 0; t < mean.size(); ++t) {
@@ -197,7 +245,19 @@ WindingSolid::WindingSolid(const BoundaryModel& surface, const WindingSolidParam
   }
   if (!solid.empty()) m.winding.emplace(subset(surface, solid), params.winding);
   if (!m.bounding_triangle.empty()) {
-    m.bounding.emplace(subset(surface, m.bounding_triangle));
+    const BoundaryModel bounding = subset(surface, m.bounding_triangle);
+    m.bounding.emplace(bounding);
+    m.clean_triangle = clean_triangles(surface, bounding, m.bounding_triangle);
+    m.clean_vertex.assign(surface.vertices.size(), 1);
+    for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
+      if (m.roles[t] == TriangleRole::bounding) continue;
+      for (const int32_t v : surface.triangles[t]) m.clean_vertex[static_cast<std::size_t>(v)] = 0;
+    }
+    for (std::size_t k = 0; k < bounding.triangles.size(); ++k) {
+      if (m.clean_triangle[k]) continue;
+      for (const int32_t v : bounding.triangles[k]) m.clean_vertex[static_cast<std::size_t>(v)] = 0;
+    }
+    m.bounding_corners = bounding.triangles;
     for (const int32_t t : m.bounding_triangle) {
       const auto u = static_cast<std::size_t>(t);
       m.rim_edges.push_back(open[u]);
@@ -226,15 +286,22 @@ bool WindingSolid::inside(const Vec3& p) const {
   return m.sheets && m.sheets->any_within(p, m.params.sheet_half_thickness);
 }
 
-SolidTarget WindingSolid::target(const Vec3& p) const {
-  const Impl& m = *impl_;
+SolidTarget WindingSolid::target(const Vec3& p) const { return impl_->target(p, true); }
+SolidTarget WindingSolid::nearest_point(const Vec3& p) const { return impl_->target(p, false); }
+
+SolidTarget WindingSolid::Impl::target(const Vec3& p, bool side) const {
+  const Impl& m = *this;
+  // The side decides between the solid and a plate; without plates only `side` asks for it.
+  side = side || m.sheets.has_value();
   SolidTarget best;
   best.signed_distance = kInf;
   if (m.bounding) {
-    const NearestResult r = m.bounding->closest(p);
+    const NearestResult r = side ? m.bounding->nearest_by_pseudo_normals(p) : m.bounding->closest(p);
     if (r.triangle >= 0) {
       const auto k = static_cast<std::size_t>(r.triangle);
-      const double sign = m.inside_winding(p) ? -1.0 : 1.0;
+      bool inside = false;
+      if (side) inside = m.clean_feature(k, r.feature) && r.region >= 0 ? r.region != 0 : m.inside_winding(p);
+      const double sign = inside ? -1.0 : 1.0;
       best = {sign * r.distance, r.closest, m.bounding_normal[k], false};
       if (m.params.gradient_step > 0.0 && m.on_rim(k, r.feature)) {
         if (const auto cap = m.onto_level_set(p, std::max(r.distance, m.params.gradient_step))) {

@@ -22,7 +22,7 @@ using dmesh_detail::Evaluation;
 using dmesh_detail::WorkMesh;
 
 // Takes the grid's arrays (the caller's grid is consumed).
-WorkMesh make_work_mesh(TetMesh&& grid, const SignedDistanceFn& phi, bool grid_is_box) {
+WorkMesh make_work_mesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams& params) {
   const std::size_t nv = grid.vertices.size();
   const std::size_t nt = grid.tets.size();
   if (nv > static_cast<std::size_t>(std::numeric_limits<int32_t>::max() / 2)) {
@@ -70,9 +70,9 @@ WorkMesh make_work_mesh(TetMesh&& grid, const SignedDistanceFn& phi, bool grid_i
   }
   m.forced.assign(nv, 0);
   m.barred.assign(nv, 0);
-  m.grid_boundary = grid_is_box ? dmesh_detail::box_boundary_vertices(m.positions)
+  m.grid_boundary = params.grid_is_box ? dmesh_detail::box_boundary_vertices(m.positions)
                                 : dmesh_detail::grid_boundary_vertices(m.tets, nv);
-  dmesh_detail::add_landing_points(m, 0, phi);
+  dmesh_detail::add_landing_points(m, 0, phi, params.landing);
   return m;
 }
 
@@ -229,7 +229,7 @@ DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams
   std::vector<std::string> data_names;
   for (const auto& entry : grid.int_cell_data) data_names.push_back(entry.first);
   const auto region_names = grid.region_names;
-  WorkMesh mesh = make_work_mesh(std::move(grid), phi, params.grid_is_box);
+  WorkMesh mesh = make_work_mesh(std::move(grid), phi, params);
   if (mesh.cell_data.size() > data_names.size()) data_names.emplace_back("level");
 
   DMeshStats stats;
@@ -264,7 +264,7 @@ DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams
           throw InvalidInput("dmesh: signed distance is not finite at a bisection midpoint");
         }
       }
-      dmesh_detail::add_landing_points(mesh, first_midpoint, phi);
+      dmesh_detail::add_landing_points(mesh, first_midpoint, phi, params.landing);
     } else {
       const std::vector<int32_t> chosen = choose_enveloped(mesh, ev, phi, params.later_pass_rule);
       for (const int32_t v : chosen) mesh.forced[static_cast<std::size_t>(v)] = 1;

@@ -140,7 +140,7 @@ void bisect_edges(WorkMesh& mesh, const std::vector<uint64_t>& edges, const std:
 Vec3 landing_point(const Vec3& x, double phi_x, const SignedDistanceFn& phi);
 // Sets mesh.landing for the vertices from index `from` on (those too far from the surface to
 // be marked keep their position).
-void add_landing_points(WorkMesh& mesh, std::size_t from, const SignedDistanceFn& phi);
+void add_landing_points(WorkMesh& mesh, std::size_t from, const SignedDistanceFn& phi, const ClosestPointFn& landing);
 
 // The smallest ratio, over the four heights of `tet`, of the height with its marked vertices at
 // their landing points to the height at rest (<= 0: the landed tet is flat or inverted).

@@ -25,7 +25,7 @@ Vec3 landing_point(const Vec3& x, double phi_x, const SignedDistanceFn& phi) {
   return x - (phi_x / length) * gradient;
 }
 
-void add_landing_points(WorkMesh& mesh, std::size_t from, const SignedDistanceFn& phi) {
+void add_landing_points(WorkMesh& mesh, std::size_t from, const SignedDistanceFn& phi, const ClosestPointFn& landing) {
   const std::size_t nv = mesh.positions.size();
   // Only vertices within reach of the surface can ever be marked: |phi| below the longest edge
   // of a tet around them (a marked vertex shares a tet with an enveloped one, which is inside).
@@ -43,7 +43,11 @@ void add_landing_points(WorkMesh& mesh, std::size_t from, const SignedDistanceFn
   mesh.landing.resize(nv);
   tbb::parallel_for(from, nv, [&](std::size_t v) {
     const bool near = mesh.phi[v] * mesh.phi[v] <= reach[v];
-    mesh.landing[v] = near ? landing_point(mesh.positions[v], mesh.phi[v], phi) : mesh.positions[v];
+    if (!near) {
+      mesh.landing[v] = mesh.positions[v];
+    } else {
+      mesh.landing[v] = landing ? landing(mesh.positions[v]) : landing_point(mesh.positions[v], mesh.phi[v], phi);
+    }
   });
 }
 

@@ -436,6 +436,7 @@ class PipelineRun {
       const StageClock clock(stats_, "dmesh");
       DMeshParams params = options_.dmesh;
       params.grid_is_box = true;  // a BMT grid over its box
+      if (solid_) params.landing = [&](const Vec3& p) { return solid_->target(p).closest; };
       dmesh = build_dmesh(std::move(result_.mesh), signed_distance, params);  // the grid is done with
     }
     if (dmesh.mesh.tets.empty())
@@ -555,7 +556,7 @@ class PipelineRun {
     }
     constraints.target = [this](int32_t, const Vec3& p) {
       if (solid_) {
-        const SolidTarget target = solid_->target(p);
+        const SolidTarget target = solid_->nearest_point(p);
         return ConstraintPoint{target.closest, target.normal};
       }
       const NearestResult nearest = hull_distance_->closest(p);

@@ -117,7 +117,7 @@ TEST(WindingSolid, HoleGetsACapNotItsRim) {
 
 TEST(WindingSolid, FlatSheetBecomesAPlate) {
   const BoundaryModel m = square_sheet(8);
-  for (const double w : mean_side_winding(m)) EXPECT_NEAR(w, 0.0, 1e-6);
+  for (const double w : mean_side_winding(m)) EXPECT_NEAR(w, 0.0, 1e-3);  // O(offset): 1e-4 of the edge
   WindingSolidParams params;
   params.sheet_half_thickness = 0.1;
   const WindingSolid solid(m, params);

@@ -32,7 +32,7 @@ WorkMesh work_mesh(const TetMesh& grid, const SignedDistanceFn& phi) {
   m.forced.assign(m.positions.size(), 0);
   m.barred.assign(m.positions.size(), 0);
   m.grid_boundary = dmesh_detail::grid_boundary_vertices(m.tets, m.positions.size());
-  dmesh_detail::add_landing_points(m, 0, phi);
+  dmesh_detail::add_landing_points(m, 0, phi, {});
   return m;
 }
 
