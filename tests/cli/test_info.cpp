@@ -55,6 +55,30 @@ TEST_P(InfoSingle, ReportsTheDataReadmeFacts) {
   EXPECT_EQ(info["defects"]["unreferenced_vertices"], 0);
   EXPECT_EQ(info["defects"]["flipped_surfaces"], 0);
   EXPECT_EQ(info["defects"]["self_intersecting_pairs"], facts.crossings);
+  EXPECT_EQ(info["holes"]["count"], 0);
+  // Only a model that crosses itself has a winding solid, close to its signed volume.
+  EXPECT_EQ(info.contains("winding_solid"), facts.crossings > 0);
+  if (facts.crossings > 0) {
+    const double volume = inside["enclosed_volume"].get<double>();
+    EXPECT_NEAR(info["winding_solid"]["volume_estimate"].get<double>(), volume, 0.01 * volume);
+    EXPECT_GT(info["winding_solid"]["internal_triangles"].get<int>(), 0);
+  }
+}
+
+// The dirty models (../shared/data/README.md): the holes of the open ones, and the winding
+// solid of each (woody is a flat sheet: all its triangles are sheet, its solid empty).
+TEST(InfoDirty, ReportsHolesAndTheWindingSolid) {
+  const nlohmann::json woody = info_of({data_dir + "/dirty/woody.obj"});
+  EXPECT_EQ(woody["defects"]["boundary_edges"], 119);
+  EXPECT_GE(woody["holes"]["count"].get<int>(), 1);
+  EXPECT_GT(woody["holes"]["longest_perimeter"].get<double>(), 1000.0);  // the outline of a 348 x 404 figure
+  EXPECT_EQ(woody["winding_solid"]["sheet_triangles"], woody["triangles"]);
+  EXPECT_EQ(woody["winding_solid"]["volume_estimate"].get<double>(), 0.0);
+  const nlohmann::json beast = info_of({data_dir + "/dirty/beast.obj"});
+  EXPECT_EQ(beast["holes"]["count"], 0);
+  EXPECT_GT(beast["winding_solid"]["internal_triangles"].get<int>(), 0);
+  const double volume = region(beast, 1)["enclosed_volume"].get<double>();
+  EXPECT_NEAR(beast["winding_solid"]["volume_estimate"].get<double>(), volume, 0.01 * volume);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedModels, InfoSingle,

@@ -162,6 +162,22 @@ TEST(WindingSolid, OverlappingSpheresGiveTheirUnion) {
   EXPECT_NEAR(lens.signed_distance, -std::sqrt(0.75), 0.06);
 }
 
+// The hole of HoleGetsACapNotItsRim is one loop about as long as its circle; the ball's volume
+// from cell centres is within a few percent of 4/3 pi (the polygon's is 0.5% less).
+TEST(WindingSolid, HoleFactsAndVolume) {
+  const BoundaryModel holed = sphere({}, 1.0, 36, 72, {0.0, 0.0, 1.0}, 0.35);
+  const HoleFacts holes = hole_facts(holed);
+  ASSERT_EQ(holes.perimeters.size(), 1u);
+  EXPECT_NEAR(holes.perimeters[0], 2.0 * std::numbers::pi * std::sin(20.0 * std::numbers::pi / 180.0), 0.3);
+  EXPECT_TRUE(hole_facts(sphere({}, 1.0, 12, 24)).perimeters.empty());
+  const WindingSolid ball(sphere({}, 1.0, 24, 48), {});
+  Box3 box;
+  box.extend(Vec3{-1.1, -1.1, -1.1});
+  box.extend(Vec3{1.1, 1.1, 1.1});
+  EXPECT_NEAR(winding_volume(ball, box, 64), 4.0 / 3.0 * std::numbers::pi, 0.04 * 4.0 / 3.0 * std::numbers::pi);
+  EXPECT_THROW(winding_volume(ball, box, 0), InvalidInput);
+}
+
 TEST(WindingSolid, RejectsBadParameters) {
   WindingSolidParams params;
   params.sheet_half_thickness = -1.0;
