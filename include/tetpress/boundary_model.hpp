@@ -52,5 +52,7 @@ Box3 bounding_box(const BoundaryModel& model);
 // The triangles of `model` with the exterior on one side, as one region 1 (outward normals):
 // the boundary of the union of its regions.
 BoundaryModel outer_boundary(const BoundaryModel& model);
+// The triangles with region r on one side, as the boundary of one region 1 (outward normals).
+BoundaryModel region_boundary(const BoundaryModel& model, int32_t r);
 
 }  // namespace tetpress

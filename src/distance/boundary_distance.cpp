@@ -505,20 +505,11 @@ BoundaryDistance::BoundaryDistance(BoundaryDistance&&) noexcept = default;
 BoundaryDistance& BoundaryDistance::operator=(BoundaryDistance&&) noexcept = default;
 
 NearestResult BoundaryDistance::nearest(const Vec3& p) const {
-  const Impl& m = *impl_;
-  const Candidate c = m.search(p, -1);
-  NearestResult out;
-  if (c.triangle < 0) {
-    out.distance = inf;
-    return out;
-  }
-  out.distance = std::sqrt(c.d2);
-  out.closest = c.r.closest;
-  out.triangle = c.triangle;
-  out.feature = c.r.feature;
-  out.region = m.side(p, c.triangle, c.r);
-  if (out.region < 0) {
-    out.region = m.winding.region_of(p);
+  NearestResult out = nearest_by_pseudo_normals(p);
+  if (out.triangle < 0) {
+    out.region = 0;
+  } else if (out.region < 0) {
+    out.region = impl_->winding.region_of(p);
     out.region_from_winding = true;
   }
   return out;

@@ -103,25 +103,6 @@ void label_by_centroid(TetMesh& mesh, const BoundaryModel& model, const Boundary
   });
 }
 
-// The triangles with region r on one side, as the boundary of one region 1 (outward normals).
-BoundaryModel region_boundary(const BoundaryModel& model, int32_t r) {
-  BoundaryModel part;
-  part.vertices = model.vertices;
-  part.source = model.source;
-  part.region_names = {{0, "exterior"}, {1, "region"}};
-  part.patches = {{"boundary", {1, 0}}};
-  for (std::size_t t = 0; t < model.triangles.size(); ++t) {
-    const RegionPair& pair = model.triangle_regions[t];
-    if (pair.from != r && pair.to != r) continue;
-    Triangle triangle = model.triangles[t];
-    if (pair.to == r) std::swap(triangle[1], triangle[2]);
-    part.triangles.push_back(triangle);
-    part.triangle_regions.push_back({1, 0});
-    part.triangle_patch.push_back(0);
-  }
-  return part;
-}
-
 // The non-exterior region ids of the triangles, ascending (named or not).
 std::vector<int32_t> region_ids(const BoundaryModel& model) {
   std::vector<int32_t> ids;

@@ -1,4 +1,4 @@
-// Test and bench support for the BMT: a tiny OBJ triangle reader, exact point-triangle
+// Test and bench support for the BMT: OBJ triangles, exact point-triangle
 // distance, and a bucket grid answering "is some triangle within r of p" (no other stage used).
 #pragma once
 
@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "support/obj_file.hpp"
 #include "tetpress/distance.hpp"
 #include "tetpress/geometry.hpp"
 
@@ -27,27 +28,12 @@ struct Triangles {
   }
 };
 
-// `v x y z` and `f a b c ...` (a/b/c forms, polygons fanned); nothing else is read.
+// The triangles of an OBJ file (support/obj_file.hpp).
 inline Triangles read_obj_triangles(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
+  const testing::ObjFile obj = testing::read_obj_file(path);
   Triangles t;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string tag;
-    ls >> tag;
-    if (tag == "v") {
-      Vec3 p;
-      ls >> p.x >> p.y >> p.z;
-      t.points.push_back(p);
-    } else if (tag == "f") {
-      std::vector<int32_t> idx;
-      std::string word;
-      while (ls >> word) idx.push_back(std::stoi(word.substr(0, word.find('/'))) - 1);
-      for (std::size_t i = 2; i < idx.size(); ++i) t.faces.push_back({idx[0], idx[i - 1], idx[i]});
-    }
-  }
+  for (const auto& p : obj.points) t.points.push_back({p[0], p[1], p[2]});
+  t.faces = obj.triangles;
   return t;
 }
 

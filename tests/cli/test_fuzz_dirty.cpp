@@ -4,12 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "support/obj_file.hpp"
 #include "support/run_cli.hpp"
 
 namespace tetpress::testing {
@@ -17,44 +17,16 @@ namespace {
 
 const std::string data_dir = TETPRESS_DATA_DIR;
 
-struct Surface {
-  std::vector<std::array<double, 3>> v;
-  std::vector<std::array<int, 3>> f;
-};
-
-Surface read_obj(const std::string& path) {
-  Surface s;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::string tag;
-    words >> tag;
-    if (tag == "v") {
-      std::array<double, 3> p{};
-      words >> p[0] >> p[1] >> p[2];
-      s.v.push_back(p);
-    } else if (tag == "f") {
-      std::array<int, 3> t{};
-      for (int& i : t) {
-        std::string w;
-        words >> w;
-        i = std::stoi(w.substr(0, w.find('/'))) - 1;
-      }
-      s.f.push_back(t);
-    }
-  }
-  return s;
-}
+using Surface = ObjFile;
 
 double distance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
   return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 }
 
-std::array<double, 3> centroid(const Surface& s, const std::array<int, 3>& t) {
+std::array<double, 3> centroid(const Surface& s, const std::array<int32_t, 3>& t) {
   std::array<double, 3> c{};
   for (const int i : t)
-    for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] += s.v[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] / 3.0;
+    for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] += s.points[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] / 3.0;
   return c;
 }
 
@@ -62,7 +34,7 @@ std::array<double, 3> centroid(const Surface& s, const std::array<int, 3>& t) {
 Surface damage(const Surface& base, unsigned seed, double diagonal, std::string& log) {
   std::mt19937 random(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const auto pick = [&] { return base.v[random() % base.v.size()]; };
+  const auto pick = [&] { return base.points[random() % base.points.size()]; };
   Surface s = base;
   const int holes = static_cast<int>(random() % 4), flips = static_cast<int>(random() % 3),
             sheets = static_cast<int>(random() % 3);
@@ -71,12 +43,12 @@ Surface damage(const Surface& base, unsigned seed, double diagonal, std::string&
   for (int h = 0; h < holes; ++h) {
     const auto at = pick();
     const double r = (0.01 + 0.04 * unit(random)) * diagonal;
-    std::erase_if(s.f, [&](const auto& t) { return distance(centroid(s, t), at) < r; });
+    std::erase_if(s.triangles, [&](const auto& t) { return distance(centroid(s, t), at) < r; });
   }
   for (int p = 0; p < flips; ++p) {
     const auto at = pick();
     const double r = (0.02 + 0.05 * unit(random)) * diagonal;
-    for (auto& t : s.f)
+    for (auto& t : s.triangles)
       if (distance(centroid(s, t), at) < r) std::swap(t[1], t[2]);
   }
   for (int k = 0; k < sheets; ++k) {
@@ -86,18 +58,18 @@ Surface damage(const Surface& base, unsigned seed, double diagonal, std::string&
     const std::array<double, 3> shift = {(unit(random) - 0.5) * 0.06 * diagonal, (unit(random) - 0.5) * 0.06 * diagonal,
                                          (unit(random) - 0.5) * 0.06 * diagonal};
     const bool flip = random() % 2 == 1;
-    const std::size_t count = s.f.size();
+    const std::size_t count = s.triangles.size();
     for (std::size_t t = 0; t < count; ++t) {
-      if (distance(centroid(s, s.f[t]), at) >= r) continue;
-      std::array<int, 3> copy{};
+      if (distance(centroid(s, s.triangles[t]), at) >= r) continue;
+      std::array<int32_t, 3> copy{};
       for (int c = 0; c < 3; ++c) {
-        auto p = s.v[static_cast<std::size_t>(s.f[t][static_cast<std::size_t>(c)])];
+        auto p = s.points[static_cast<std::size_t>(s.triangles[t][static_cast<std::size_t>(c)])];
         for (int d = 0; d < 3; ++d) p[static_cast<std::size_t>(d)] += shift[static_cast<std::size_t>(d)];
-        s.v.push_back(p);
-        copy[static_cast<std::size_t>(c)] = static_cast<int>(s.v.size()) - 1;
+        s.points.push_back(p);
+        copy[static_cast<std::size_t>(c)] = static_cast<int>(s.points.size()) - 1;
       }
       if (flip) std::swap(copy[1], copy[2]);
-      s.f.push_back(copy);
+      s.triangles.push_back(copy);
     }
   }
   return s;
@@ -106,16 +78,16 @@ Surface damage(const Surface& base, unsigned seed, double diagonal, std::string&
 std::string obj_text(const Surface& s) {
   std::ostringstream out;
   out.precision(17);
-  for (const auto& p : s.v) out << "v " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
-  for (const auto& t : s.f) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+  for (const auto& p : s.points) out << "v " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+  for (const auto& t : s.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
   return out.str();
 }
 
 TEST(FuzzDirtyModels, EveryDamagedSpotIsMeshedValid) {
-  const Surface base = read_obj(data_dir + "/single/spot.obj");
-  ASSERT_GT(base.f.size(), 1000u);
-  std::array<double, 3> lo = base.v[0], hi = base.v[0];
-  for (const auto& p : base.v)
+  const Surface base = read_obj_file(data_dir + "/single/spot.obj");
+  ASSERT_GT(base.triangles.size(), 1000u);
+  std::array<double, 3> lo = base.points[0], hi = base.points[0];
+  for (const auto& p : base.points)
     for (std::size_t k = 0; k < 3; ++k) {
       lo[k] = std::min(lo[k], p[k]);
       hi[k] = std::max(hi[k], p[k]);

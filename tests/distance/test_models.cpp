@@ -10,32 +10,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/obj_file.hpp"
+
 namespace tetpress::test {
 
 BoundaryModel load_obj(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
+  const testing::ObjFile obj = testing::read_obj_file(path);
   BoundaryModel m;
   m.source = path;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string tag;
-    ls >> tag;
-    if (tag == "v") {
-      Vec3 v;
-      ls >> v.x >> v.y >> v.z;
-      m.vertices.push_back(v);
-    } else if (tag == "f") {
-      std::vector<int32_t> f;
-      std::string tok;
-      while (ls >> tok) f.push_back(std::stoi(tok.substr(0, tok.find('/'))) - 1);
-      for (std::size_t k = 1; k + 1 < f.size(); ++k) {
-        m.triangles.push_back({f[0], f[k], f[k + 1]});
-        m.triangle_regions.push_back({1, 0});
-      }
-    }
-  }
+  for (const auto& p : obj.points) m.vertices.push_back({p[0], p[1], p[2]});
+  m.triangles = obj.triangles;
+  m.triangle_regions.assign(m.triangles.size(), {1, 0});
   return m;
 }
 

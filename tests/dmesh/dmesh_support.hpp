@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "support/obj_file.hpp"
 #include "tetpress/dmesh.hpp"
 #include "tetpress/distance.hpp"
 #include "tetpress/geometry.hpp"
@@ -100,27 +101,10 @@ class MeshDistance {
   }
 
   static MeshDistance from_obj(const std::string& path, int n) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot open");
+    testing::ObjFile obj = testing::read_obj_file(path);
     std::vector<Vec3> points;
-    std::vector<std::array<int32_t, 3>> faces;
-    std::string line;
-    while (std::getline(in, line)) {
-      std::istringstream ls(line);
-      std::string tag;
-      ls >> tag;
-      if (tag == "v") {
-        Vec3 q;
-        ls >> q.x >> q.y >> q.z;
-        points.push_back(q);
-      } else if (tag == "f") {
-        std::vector<int32_t> idx;
-        std::string word;
-        while (ls >> word) idx.push_back(std::stoi(word.substr(0, word.find('/'))) - 1);
-        for (std::size_t i = 2; i < idx.size(); ++i) faces.push_back({idx[0], idx[i - 1], idx[i]});
-      }
-    }
-    return MeshDistance(std::move(points), std::move(faces), n);
+    for (const auto& p : obj.points) points.push_back({p[0], p[1], p[2]});
+    return MeshDistance(std::move(points), std::move(obj.triangles), n);
   }
 
   const Box3& box() const { return box_; }
