@@ -19,6 +19,8 @@ struct MeshCommandOptions {
   int max_level = -1;
   std::string edge_length;           // "0.01" (model units) or "1%" (of the bbox diagonal)
   int min_level = 0;
+  std::string tolerance;                  // "0.005" or "0.5%": the fidelity budget (empty: none)
+  std::vector<std::string> region_edges;  // "REGION=LENGTH", REGION an id or a name
   double coarse_cell = 0.0;
   int feature_levels = 6;
   std::string stop_after = "finish";  // grid | dmesh | compress | finish

@@ -40,6 +40,13 @@ int main(int argc, char** argv) {
   app.add_option("-e,--edge-length", mesh.edge_length,
                  "Finest edge length: absolute, or a percentage of the bbox diagonal (\"1%\"); default 1%");
   app.add_option("--min-level", mesh.min_level, "Refine every tet at least this far")->check(CLI::Range(0, 60));
+  app.add_option("--tolerance", mesh.tolerance,
+                 "Fidelity budget H (absolute or \"0.5%\" of the diagonal): near the boundary, refine past the "
+                 "coarse levels only where the input deviates from a plane by more than about H; -e / -l is then "
+                 "the finest limit (default: H)");
+  app.add_option("--region-edge", mesh.region_edges,
+                 "REGION=LENGTH (repeatable): finest edge next to that region's boundary, interfaces included "
+                 "(REGION an id or a name, LENGTH as for -e); elsewhere -e / -l");
   app.add_option("--coarse-cell", mesh.coarse_cell, "Side of a level-0 cube (default: longest bbox side / 4)")
       ->check(CLI::PositiveNumber);
   app.add_option("--feature-levels", mesh.feature_levels,

@@ -55,8 +55,8 @@ PipelineStage parse_stage(const std::string& name) {
   throw InvalidInput(fmt::format("--stop-after {}: expected grid, dmesh, compress or finish", name));
 }
 
-// "0.02" in model units, or "1%" of the bbox diagonal.
-double parse_edge_length(const std::string& text, double diagonal) {
+// "0.02" in model units, or "1%" of the bbox diagonal; `option` names it in the message.
+double parse_length(const std::string& text, double diagonal, const std::string& option) {
   if (text.empty()) return 0.0;
   const bool percent = text.back() == '%';
   const std::string number = percent ? text.substr(0, text.size() - 1) : text;
@@ -68,8 +68,40 @@ double parse_edge_length(const std::string& text, double diagonal) {
     used = 0;
   }
   if (used != number.size() || number.empty() || !std::isfinite(value) || value <= 0.0)
-    throw InvalidInput(fmt::format("--edge-length {}: expected a positive length or a percentage like 1%", text));
+    throw InvalidInput(fmt::format("{}{}{}: expected a positive length or a percentage like 1%", option,
+                                   option.ends_with('=') ? "" : " ", text));
   return percent ? value / 100.0 * diagonal : value;
+}
+
+// "--region-edge salt=0.5%" or "2=0.01": the region by id or name, the edge as -e.
+RegionEdge parse_region_edge(const std::string& text, const BoundaryModel& model, double diagonal) {
+  const std::size_t equals = text.find('=');
+  if (equals == std::string::npos || equals == 0 || equals + 1 == text.size())
+    throw InvalidInput(fmt::format("--region-edge {}: expected REGION=LENGTH, e.g. salt=0.5% or 2=0.01", text));
+  const std::string key = text.substr(0, equals);
+  RegionEdge edge;
+  edge.edge_length = parse_length(text.substr(equals + 1), diagonal, "--region-edge " + key + "=");
+  for (const auto& [id, name] : model.region_names) {
+    if (name == key && id != 0) edge.region = id;
+  }
+  if (edge.region == 0) {
+    std::size_t used = 0;
+    int id = 0;
+    try {
+      id = std::stoi(key, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    std::string known;
+    for (const auto& [region, name] : model.region_names) {
+      if (region != 0) known += fmt::format("{}{} ({})", known.empty() ? "" : ", ", region, name);
+    }
+    if (used != key.size() || !model.region_names.contains(id) || id == 0)
+      throw InvalidInput(fmt::format("--region-edge {}: {} names no region of {} (regions: {})", text, key,
+                                     model.source, known));
+    edge.region = id;
+  }
+  return edge;
 }
 
 void write_text_atomically(const std::filesystem::path& path, const std::string& text) {
@@ -278,6 +310,13 @@ nlohmann::json improve_json(const PipelineStats& stats) {
                        {"flips", s.flip_seconds}, {"contraction", s.contraction_seconds}}}};
 }
 
+nlohmann::json region_edges_json(const std::vector<RegionEdge>& edges, const BoundaryModel& model) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const RegionEdge& edge : edges)
+    out.push_back({{"region", edge.region}, {"name", region_name(model, edge.region)}, {"edge_length", edge.edge_length}});
+  return out;
+}
+
 }  // namespace
 
 int run_mesh(const MeshCommandOptions& options) {
@@ -301,7 +340,10 @@ int run_mesh(const MeshCommandOptions& options) {
 
   MeshOptions mesh_options;
   mesh_options.max_level = options.max_level;
-  mesh_options.edge_length = parse_edge_length(options.edge_length, check.bbox.diagonal());
+  mesh_options.edge_length = parse_length(options.edge_length, check.bbox.diagonal(), "--edge-length");
+  mesh_options.tolerance = parse_length(options.tolerance, check.bbox.diagonal(), "--tolerance");
+  for (const std::string& text : options.region_edges)
+    mesh_options.region_edges.push_back(parse_region_edge(text, model, check.bbox.diagonal()));
   mesh_options.min_level = options.min_level;
   mesh_options.coarse_cell = options.coarse_cell;
   mesh_options.feature_levels = options.feature_levels;
@@ -344,8 +386,11 @@ int run_mesh(const MeshCommandOptions& options) {
     nlohmann::json timings = nlohmann::json::object();
     nlohmann::json peak_mb = nlohmann::json::object();
     for (const StageTiming& timing : result.stats.timings) {
-      timings[timing.stage] = timing.seconds;
-      peak_mb[timing.stage] = static_cast<double>(timing.peak_rss_bytes) / (1024.0 * 1024.0);
+      // A stage that ran in several passes (--tolerance): its seconds summed, its highest peak.
+      const double before = timings.contains(timing.stage) ? timings[timing.stage].get<double>() : 0.0;
+      const double peak = peak_mb.contains(timing.stage) ? peak_mb[timing.stage].get<double>() : 0.0;
+      timings[timing.stage] = before + timing.seconds;
+      peak_mb[timing.stage] = std::max(peak, static_cast<double>(timing.peak_rss_bytes) / (1024.0 * 1024.0));
     }
     const PipelineStats& stats = result.stats;
     const nlohmann::json report = {
@@ -358,6 +403,10 @@ int run_mesh(const MeshCommandOptions& options) {
           {"feature_levels", options.feature_levels},
           {"feature_max_level", stats.feature_max_level},
           {"min_level", options.min_level},
+          {"global_edge_length", stats.global_edge_length},
+          {"tolerance", stats.tolerance},
+          {"tolerance_passes", stats.tolerance_passes},
+          {"region_edges", region_edges_json(mesh_options.region_edges, model)},
           {"stop_after", options.stop_after},
           {"output", options.output.string()}}},
         {"grid", {{"tets", stats.grid_tets}, {"vertices", stats.grid_vertices}, {"split_diamonds", stats.grid_split_diamonds}}},
@@ -392,6 +441,8 @@ int run_mesh(const MeshCommandOptions& options) {
           {"hausdorff_rel", fidelity.diagonal > 0 ? fidelity.hausdorff() / fidelity.diagonal : 0.0},
           {"hausdorff_over_finest_edge", fidelity.hausdorff() / stats.finest_edge_length},
           {"mean_symmetric", fidelity.mean_symmetric()},
+          {"tolerance", stats.tolerance},
+          {"within_tolerance", stats.tolerance > 0.0 ? nlohmann::json(fidelity.hausdorff() <= stats.tolerance) : nlohmann::json()},
           {"mesh_to_input", {{"max", fidelity.mesh_to_input.max}, {"mean", fidelity.mesh_to_input.mean},
                              {"samples", fidelity.mesh_to_input.samples}}},
           {"input_to_mesh", {{"max", fidelity.input_to_mesh.max}, {"mean", fidelity.input_to_mesh.mean},
@@ -433,6 +484,10 @@ int run_mesh(const MeshCommandOptions& options) {
                                fidelity.hausdorff(), 100.0 * fidelity.hausdorff() / fidelity.diagonal,
                                fidelity.hausdorff() / result.stats.finest_edge_length, fidelity.mean_symmetric(),
                                100.0 * (quality.total_volume / input_volume(check) - 1.0));
+    if (fitted && result.stats.tolerance > 0.0)
+      std::cerr << fmt::format("tetpress: tolerance {:.4g} ({:.3f}% of the diagonal): {}\n", result.stats.tolerance,
+                               100.0 * result.stats.tolerance / fidelity.diagonal,
+                               fidelity.hausdorff() <= result.stats.tolerance ? "met" : "NOT met (the Hausdorff above exceeds it)");
     // Per region and the worst interface, only for several regions (else the lines above say it).
     const std::vector<RegionRow> rows = region_rows(quality, check);
     if (result.stats.multi_region)

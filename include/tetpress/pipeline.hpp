@@ -11,11 +11,18 @@
 #include "tetpress/compress.hpp"
 #include "tetpress/dmesh.hpp"
 #include "tetpress/improve.hpp"
+#include "tetpress/sizing.hpp"
 #include "tetpress/tet_mesh.hpp"
 
 namespace tetpress {
 
 enum class PipelineStage { grid, dmesh, compress, finish };
+
+// A region's own finest edge near its boundary (its interfaces included), model units.
+struct RegionEdge {
+  int32_t region = 0;
+  double edge_length = 0.0;
+};
 
 struct MeshOptions {
   // Resolution: the finest bisection level, or (when max_level < 0) the finest mean edge
@@ -23,6 +30,17 @@ struct MeshOptions {
   int max_level = -1;
   double edge_length = 0.0;
   int min_level = 0;          // every tet is refined at least this far (bisections)
+  // Sizing (BoundarySizing): a fidelity budget H in model units (0: off): near the boundary,
+  // tets finer than max_level / edge_length are split only where the input deviates from a
+  // plane by more than about H (SizingParams); with neither max_level nor edge_length given,
+  // the finest edge is H itself. sizing.tolerance is set from this.
+  double tolerance = 0.0;
+  SizingParams sizing;
+  // With a tolerance: after the improvement, where the boundary is farther than H from the
+  // input, the triangles there require finer edges and the stages from the grid on run again,
+  // up to this many passes in all.
+  int tolerance_passes = 3;
+  std::vector<RegionEdge> region_edges;  // per region, the finest edge next to its triangles
   double coarse_cell = 0.0;   // level-0 cube side, model units; <= 0: longest bbox side / 4
   // Thin parts: near the boundary, tets are split further (up to this many levels past the
   // finest, i.e. edges down to 2^(-levels/3) of it) while their mean edge exceeds the local
@@ -58,7 +76,10 @@ struct StageTiming {
 struct PipelineStats {
   int max_level = 0;              // the level of the finest edge asked for
   int feature_max_level = 0;      // the deepest level allowed in thin parts
-  double finest_edge_length = 0;  // mean edge length of a tet at max_level
+  double finest_edge_length = 0;  // mean edge length of a tet at max_level (the finest asked for anywhere)
+  double global_edge_length = 0;  // ... of the global setting (larger where only a region asks for finer)
+  double tolerance = 0;           // MeshOptions::tolerance (0: off)
+  int tolerance_passes = 1;       // how many times the stages from the grid on ran
   double coarse_cell = 0;
   int64_t grid_tets = 0;
   int64_t grid_vertices = 0;

@@ -61,7 +61,10 @@ void report(const ProgressFn& progress, const std::string& stage, double fractio
 
 int choose_level(const Box3& box, const MeshOptions& options, double coarse_cell) {
   if (options.max_level >= 0) return options.max_level;
-  const double edge = options.edge_length > 0.0 ? options.edge_length : 0.01 * box.diagonal();
+  // With only a tolerance, the finest edge is the tolerance (the sizing keeps it where needed).
+  const double edge = options.edge_length > 0.0 ? options.edge_length
+                      : options.tolerance > 0.0 ? options.tolerance
+                                                : 0.01 * box.diagonal();
   if (!std::isfinite(edge) || edge <= 0.0)
     throw InvalidInput(fmt::format("edge length {} is not a positive length", edge));
   return bmt_level_for_edge_length(coarse_cell, edge);
@@ -298,25 +301,29 @@ class PipelineRun {
 
   PipelineResult run() {
     distances();
-    grid();
-    if (options_.stop_after == PipelineStage::grid) {
-      const StageClock clock(stats_, "label");
-      label_grid_tets(result_.mesh, *distance_);
-      report(progress_, "grid", 1.0);
-      return std::move(result_);
+    for (int pass = 1;; ++pass) {
+      grid();
+      if (options_.stop_after == PipelineStage::grid) {
+        const StageClock clock(stats_, "label");
+        label_grid_tets(result_.mesh, *distance_);
+        report(progress_, "grid", 1.0);
+        return std::move(result_);
+      }
+      if (pass == 1) hull_distances();
+      DMesh dmesh = build_dmesh_stage();
+      regions(dmesh);
+      result_.mesh = std::move(dmesh.mesh);
+      result_.marked = dmesh.marked;
+      if (options_.stop_after == PipelineStage::dmesh) {
+        finish_labels();
+        report(progress_, "dmesh", 1.0);
+        return std::move(result_);
+      }
+      compress();
+      if (options_.stop_after == PipelineStage::finish && options_.finish) improve();
+      stats_.tolerance_passes = pass;
+      if (!refine_where_beyond_tolerance(pass)) break;
     }
-    hull_distances();
-    DMesh dmesh = build_dmesh_stage();
-    regions(dmesh);
-    result_.mesh = std::move(dmesh.mesh);
-    result_.marked = dmesh.marked;
-    if (options_.stop_after == PipelineStage::dmesh) {
-      finish_labels();
-      report(progress_, "dmesh", 1.0);
-      return std::move(result_);
-    }
-    compress();
-    if (options_.stop_after == PipelineStage::finish && options_.finish) improve();
     finish_labels();
     return std::move(result_);
   }
@@ -334,7 +341,10 @@ class PipelineRun {
     grid_params_.coarse_cell = options_.coarse_cell;
     grid_params_.min_level = options_.min_level;
     stats_.coarse_cell = bmt_coarse_cell(box_, grid_params_);
-    grid_params_.max_level = choose_level(box_, options_, stats_.coarse_cell);
+    const int global_level = choose_level(box_, options_, stats_.coarse_cell);
+    stats_.global_edge_length = bmt_mean_edge_length(stats_.coarse_cell, global_level);
+    const double coarsest_finest_edge = sizing(global_level);
+    grid_params_.max_level = std::max(global_level, deepest_region_level_);
     if (grid_params_.min_level > grid_params_.max_level) grid_params_.min_level = grid_params_.max_level;
     stats_.max_level = grid_params_.max_level;
     stats_.finest_edge_length = bmt_mean_edge_length(stats_.coarse_cell, stats_.max_level);
@@ -344,7 +354,7 @@ class PipelineRun {
     if (options_.feature_levels > 0) {
       const StageClock clock(stats_, "feature size");
       FeatureSizeParams feature_params;
-      feature_params.max_radius_fraction = std::min(0.5, 2.0 * stats_.finest_edge_length / box_.diagonal());
+      feature_params.max_radius_fraction = std::min(0.5, 2.0 * coarsest_finest_edge / box_.diagonal());
       // Thin parts (inner radius) and narrow gaps or pockets (outer radius) alike.
       medial_radius_ = inner_medial_radius(model_, *distance_, feature_params);
       const std::vector<double> outer = outer_medial_radius(model_, *distance_, feature_params);
@@ -352,6 +362,42 @@ class PipelineRun {
     }
     stats_.feature_max_level = stats_.max_level + std::max(0, options_.feature_levels);
     grid_params_.max_level = stats_.feature_max_level;
+  }
+
+  // The sizing (MeshOptions::tolerance, region_edges) when asked for: each triangle's finest
+  // edge (the smaller of its two regions' sizes); sets deepest_region_level_. Returns the
+  // largest finest edge over the triangles (the global one without sizing).
+  double sizing(int global_level) {
+    const double global_edge = bmt_mean_edge_length(stats_.coarse_cell, global_level);
+    stats_.tolerance = options_.tolerance;
+    if (!(options_.tolerance >= 0.0) || !std::isfinite(options_.tolerance))
+      throw InvalidInput(fmt::format("tolerance {} is not a non-negative length", options_.tolerance));
+    if (options_.tolerance == 0.0 && options_.region_edges.empty()) return global_edge;
+    std::map<int32_t, double> region_edge;  // region -> the finest edge of its level
+    for (const RegionEdge& r : options_.region_edges) {
+      if (!(r.edge_length > 0.0) || !std::isfinite(r.edge_length))
+        throw InvalidInput(fmt::format("region {}: edge length {} is not a positive length", r.region, r.edge_length));
+      const bool known = r.region > 0 && std::any_of(model_.triangle_regions.begin(), model_.triangle_regions.end(),
+                                                      [&](const RegionPair& pair) { return pair.from == r.region || pair.to == r.region; });
+      if (!known) throw InvalidInput(fmt::format("{}: no region {} to give an edge length", model_.source, r.region));
+      const int level = bmt_level_for_edge_length(stats_.coarse_cell, r.edge_length);
+      deepest_region_level_ = std::max(deepest_region_level_, level);
+      region_edge[r.region] = bmt_mean_edge_length(stats_.coarse_cell, level);
+    }
+    const auto size_of = [&](int32_t region) {
+      const auto it = region_edge.find(region);
+      return it != region_edge.end() ? it->second : global_edge;
+    };
+    std::vector<double> finest(model_.triangles.size());
+    for (std::size_t t = 0; t < finest.size(); ++t) {
+      const RegionPair& pair = model_.triangle_regions[t];
+      finest[t] = std::min(size_of(pair.from), size_of(pair.to));
+    }
+    const double largest = *std::max_element(finest.begin(), finest.end());
+    SizingParams params = options_.sizing;
+    params.tolerance = options_.tolerance;
+    sizing_.emplace(model_, std::move(finest), params);
+    return largest;
   }
 
   // The BMT grid refined near the boundary, as result_.mesh.
@@ -362,7 +408,15 @@ class PipelineRun {
       const StageClock clock(stats_, "grid");
       const BmtGrid grid = build_bmt(box_, grid_params_, [&](const Vec3& centroid, double radius) {
         if (!distance_->any_within(centroid, radius)) return false;
-        if (radius > finest_edge * (1.0 + 1e-9)) return true;  // the paper's criterion to the finest level
+        // The paper's criterion down to the finest level (per triangle with a sizing, and
+        // there only where the input is not flat enough for the tolerance).
+        if (sizing_) {
+          const double edge = radius / (1.0 + 1e-9);
+          if (sizing_->required_within(centroid, radius, edge)) return true;
+          if (sizing_->finer_within(centroid, radius, edge)) return sizing_->wants_split(centroid, radius);
+        } else if (radius > finest_edge * (1.0 + 1e-9)) {
+          return true;
+        }
         if (medial_radius_.empty()) return false;
         const Triangle& nearest = model_.triangles[static_cast<std::size_t>(distance_->nearest(centroid).triangle)];
         double half_thickness = medial_radius_[static_cast<std::size_t>(nearest[0])];
@@ -589,6 +643,134 @@ class PipelineRun {
     report(progress_, "improve", 1.0);
   }
 
+  // MeshOptions::tolerance, after a full run: the boundary points (vertices and face
+  // centroids) of result_.mesh farther than H from the input (halted vertices, creases, facets
+  // too coarse for the curvature) make the input triangles around them require a finer edge,
+  // in proportion to how far beyond H they are; true when the stages are to run again.
+  bool refine_where_beyond_tolerance(int pass) {
+    if (!sizing_ || options_.tolerance <= 0.0 || pass >= options_.tolerance_passes || !stats_.improved) return false;
+    const StageClock clock(stats_, "tolerance check");
+    const TetMesh& mesh = result_.mesh;
+    // Boundary faces: on one tet, or between tets of different labels.
+    struct Face {
+      std::array<int32_t, 3> v;
+      int32_t tet;
+    };
+    std::vector<Face> faces;
+    faces.reserve(4 * mesh.tets.size());
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+      const Tet& tet = mesh.tets[t];
+      for (int f = 0; f < 4; ++f) {
+        std::array<int32_t, 3> v{tet[(f + 1) % 4], tet[(f + 2) % 4], tet[(f + 3) % 4]};
+        std::sort(v.begin(), v.end());
+        faces.push_back({v, static_cast<int32_t>(t)});
+      }
+    }
+    tbb::parallel_sort(faces.begin(), faces.end(),
+                       [](const Face& a, const Face& b) { return a.v < b.v || (a.v == b.v && a.tet < b.tet); });
+    const auto label = [&](int32_t t) { return mesh.tet_region.empty() ? 1 : mesh.tet_region[static_cast<std::size_t>(t)]; };
+    std::vector<std::array<int32_t, 3>> boundary;
+    for (std::size_t i = 0; i < faces.size();) {
+      std::size_t j = i + 1;
+      while (j < faces.size() && faces[j].v == faces[i].v) ++j;
+      if (j - i == 1 || (j - i == 2 && label(faces[i].tet) != label(faces[i + 1].tet))) boundary.push_back(faces[i].v);
+      i = j;
+    }
+    std::vector<uint8_t> vertex_bad(mesh.vertices.size(), 0);
+    std::vector<Vec3> points;
+    std::vector<double> radii;
+    std::vector<double> edges;
+    const double tolerance = options_.tolerance;
+    std::vector<double> vertex_distance(mesh.vertices.size(), -1.0);
+    tbb::parallel_for(std::size_t{0}, boundary.size(), [&](std::size_t i) {
+      for (const int32_t v : boundary[i]) {
+        if (vertex_distance[static_cast<std::size_t>(v)] < 0.0)
+          vertex_distance[static_cast<std::size_t>(v)] = distance_->closest(mesh.vertices[static_cast<std::size_t>(v)]).distance;
+      }
+    });
+    // Per face: its corners and the inner points of its barycentric grid of side 1/4.
+    std::vector<double> face_distance(boundary.size());
+    tbb::parallel_for(std::size_t{0}, boundary.size(), [&](std::size_t i) {
+      const auto& f = boundary[i];
+      const Vec3& a = mesh.vertices[static_cast<std::size_t>(f[0])];
+      const Vec3& b = mesh.vertices[static_cast<std::size_t>(f[1])];
+      const Vec3& c = mesh.vertices[static_cast<std::size_t>(f[2])];
+      double d = 0.0;
+      for (const int32_t v : f) d = std::max(d, vertex_distance[static_cast<std::size_t>(v)]);
+      constexpr int kSteps = 4;
+      for (int j = 0; j <= kSteps; ++j) {
+        for (int k = 0; j + k <= kSteps; ++k) {
+          const int l = kSteps - j - k;
+          if (j == kSteps || k == kSteps || l == kSteps) continue;  // the corners: done above
+          const Vec3 q = (static_cast<double>(j) * a + static_cast<double>(k) * b + static_cast<double>(l) * c) / kSteps;
+          d = std::max(d, distance_->closest(q).distance);
+        }
+      }
+      face_distance[i] = d;
+    });
+    double worst = 0.0;
+    for (std::size_t i = 0; i < boundary.size(); ++i) {
+      worst = std::max(worst, face_distance[i]);
+      if (face_distance[i] <= tolerance) continue;
+      const auto& f = boundary[i];
+      const Vec3& a = mesh.vertices[static_cast<std::size_t>(f[0])];
+      const Vec3& b = mesh.vertices[static_cast<std::size_t>(f[1])];
+      const Vec3& c = mesh.vertices[static_cast<std::size_t>(f[2])];
+      const double longest = std::max({norm(b - a), norm(c - b), norm(a - c)});
+      points.push_back((a + b + c) / 3.0);
+      radii.push_back(2.0 * longest);
+      // The error grows about linearly with the edge here (it is not the chord error's
+      // square): aim at half the tolerance, at least one level finer.
+      edges.push_back(std::min(longest * std::pow(2.0, -1.0 / 3.0), longest * 0.5 * tolerance / face_distance[i]));
+    }
+    // The other way: input points (corners, edge midpoints, centroids) farther than H from the
+    // mesh boundary (a crease or a tip the mesh cuts off); the mesh face nearest to them gives the edge.
+    {
+      BoundaryModel surface;
+      surface.vertices = mesh.vertices;
+      surface.triangles = boundary;
+      surface.triangle_regions.assign(boundary.size(), RegionPair{1, 0});
+      surface.source = model_.source;
+      const BoundaryDistance to_mesh(surface);
+      std::vector<Vec3> samples(model_.vertices);
+      for (const Triangle& t : model_.triangles) {
+        const Vec3& a = model_.vertices[static_cast<std::size_t>(t[0])];
+        const Vec3& b = model_.vertices[static_cast<std::size_t>(t[1])];
+        const Vec3& c = model_.vertices[static_cast<std::size_t>(t[2])];
+        samples.push_back((a + b + c) / 3.0);
+        samples.push_back(0.5 * (a + b));
+        samples.push_back(0.5 * (b + c));
+        samples.push_back(0.5 * (c + a));
+      }
+      std::vector<NearestResult> nearest(samples.size());
+      tbb::parallel_for(std::size_t{0}, samples.size(), [&](std::size_t i) { nearest[i] = to_mesh.closest(samples[i]); });
+      for (std::size_t i = 0; i < samples.size(); ++i) {
+        const double d = nearest[i].distance;
+        worst = std::max(worst, d);
+        if (!(d > tolerance) || nearest[i].triangle < 0) continue;
+        const auto& f = boundary[static_cast<std::size_t>(nearest[i].triangle)];
+        const Vec3& a = mesh.vertices[static_cast<std::size_t>(f[0])];
+        const Vec3& b = mesh.vertices[static_cast<std::size_t>(f[1])];
+        const Vec3& c = mesh.vertices[static_cast<std::size_t>(f[2])];
+        const double longest = std::max({norm(b - a), norm(c - b), norm(a - c)});
+        points.push_back(samples[i]);
+        radii.push_back(2.0 * longest);
+        edges.push_back(std::min(longest * std::pow(2.0, -1.0 / 3.0), longest * 0.5 * tolerance / d));
+      }
+    }
+    spdlog::debug("tolerance: worst boundary face {:.4g} from the input (H {:.4g})", worst, tolerance);
+    if (points.empty()) return false;
+    const int64_t lowered = sizing_->require(points, radii, edges);
+    spdlog::info("tolerance: {} boundary points farther than {:.4g} from the input or the input from them (up to {:.4g}); {} input triangles "
+                 "require finer edges: meshing again (pass {})",
+                 points.size(), tolerance, worst, lowered, pass + 1);
+    if (lowered == 0) return false;  // at the finest edge already: nothing finer to ask for
+    result_.mesh = TetMesh{};  // the stats stay: the next pass overwrites them
+    result_.marked.clear();
+    result_.arrived.clear();
+    return true;
+  }
+
   void finish_labels() {
     if (stats_.multi_region) {
       name_regions(result_.mesh, model_);
@@ -605,6 +787,8 @@ class PipelineRun {
   Box3 box_;
   BmtParams grid_params_;
   std::vector<double> medial_radius_;
+  std::optional<BoundarySizing> sizing_;  // MeshOptions::tolerance or region_edges
+  int deepest_region_level_ = 0;          // the level of the finest region edge (0: none)
   std::optional<BoundaryDistance> distance_;
   BoundaryModel hull_;
   std::optional<BoundaryDistance> hull_distance_;

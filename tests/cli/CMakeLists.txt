@@ -29,3 +29,13 @@ target_compile_definitions(test_mesh_multi PRIVATE TETPRESS_DATA_DIR="${TETPRESS
 add_dependencies(test_mesh_multi tetpress)
 gtest_discover_tests(test_mesh_multi TEST_FILTER "-*MeshMultiFine*:*MeshMultiLevelsFine*" PROPERTIES LABELS regression TIMEOUT 900)
 gtest_discover_tests(test_mesh_multi TEST_FILTER "*MeshMultiFine*:*MeshMultiLevelsFine*" TEST_SUFFIX ".slow" PROPERTIES LABELS slow TIMEOUT 1800)
+
+# Sizing (--tolerance, --region-edge), judged by tetquality.
+add_executable(test_mesh_sizing test_mesh_sizing.cpp)
+target_include_directories(test_mesh_sizing PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(test_mesh_sizing PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main tetpress_flags)
+target_compile_definitions(test_mesh_sizing PRIVATE TETPRESS_DATA_DIR="${TETPRESS_DATA_DIR}"
+  TETPRESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TETPRESS_BINARY="$<TARGET_FILE:tetpress>"
+  TETPRESS_TETQUALITY="${PROJECT_SOURCE_DIR}/../shared/tools/tetquality")
+add_dependencies(test_mesh_sizing tetpress)
+gtest_discover_tests(test_mesh_sizing PROPERTIES LABELS regression TIMEOUT 900)
