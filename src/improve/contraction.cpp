@@ -148,7 +148,15 @@ bool plan_edge_contraction(const TetTopology& topology, const std::vector<Vec3>&
           plan.new_hull.push_back(sorted(moved));
         }
       }
-    if (contains(old, kept)) continue;
+    if (contains(old, kept)) {
+      // A tet of the edge whose face opposite `kept` lies on the hull while its face opposite
+      // `gone` does not: merging would expose that inner face as hull, which a contraction does
+      // not do (the hull only loses the faces of the edge). cow --tolerance 0.5% met one.
+      const int ik = static_cast<int>(std::find(old.begin(), old.end(), kept) - old.begin());
+      const int ig = static_cast<int>(std::find(old.begin(), old.end(), gone) - old.begin());
+      if (topology.neighbour(t, ik) == kNoTet && topology.neighbour(t, ig) != kNoTet) return false;
+      continue;
+    }
     Tet merged = old;
     std::replace(merged.begin(), merged.end(), gone, kept);
     const std::array<Vec3, 4> p{x[at(merged[0])], x[at(merged[1])], x[at(merged[2])], x[at(merged[3])]};

@@ -681,11 +681,16 @@ class PipelineRun {
     std::vector<double> radii;
     std::vector<double> edges;
     const double tolerance = options_.tolerance;
+    // The distance to the input, or for an open or self-intersecting model to the boundary of
+    // its winding solid (caps over holes, plates around sheets).
+    const auto to_input = [&](const Vec3& p) {
+      return solid_ ? norm(solid_->nearest_point(p).closest - p) : distance_->closest(p).distance;
+    };
     std::vector<double> vertex_distance(mesh.vertices.size(), -1.0);
     tbb::parallel_for(std::size_t{0}, boundary.size(), [&](std::size_t i) {
       for (const int32_t v : boundary[i]) {
         if (vertex_distance[static_cast<std::size_t>(v)] < 0.0)
-          vertex_distance[static_cast<std::size_t>(v)] = distance_->closest(mesh.vertices[static_cast<std::size_t>(v)]).distance;
+          vertex_distance[static_cast<std::size_t>(v)] = to_input(mesh.vertices[static_cast<std::size_t>(v)]);
       }
     });
     // Per face: its corners and the inner points of its barycentric grid of side 1/4.
@@ -703,7 +708,7 @@ class PipelineRun {
           const int l = kSteps - j - k;
           if (j == kSteps || k == kSteps || l == kSteps) continue;  // the corners: done above
           const Vec3 q = (static_cast<double>(j) * a + static_cast<double>(k) * b + static_cast<double>(l) * c) / kSteps;
-          d = std::max(d, distance_->closest(q).distance);
+          d = std::max(d, to_input(q));
         }
       }
       face_distance[i] = d;
@@ -724,8 +729,9 @@ class PipelineRun {
       edges.push_back(std::min(longest * std::pow(2.0, -1.0 / 3.0), longest * 0.5 * tolerance / face_distance[i]));
     }
     // The other way: input points (corners, edge midpoints, centroids) farther than H from the
-    // mesh boundary (a crease or a tip the mesh cuts off); the mesh face nearest to them gives the edge.
-    {
+    // mesh boundary (a crease or a tip the mesh cuts off); the mesh face nearest to them gives
+    // the edge. Not for a winding solid: its internal triangles are meant to stay inside.
+    if (!solid_) {
       BoundaryModel surface;
       surface.vertices = mesh.vertices;
       surface.triangles = boundary;

@@ -207,6 +207,24 @@ TEST(EdgeContraction, NothingLeftIsRefused) {
   EXPECT_FALSE(plan_edge_contraction(topology, mesh.vertices, roles, pending, {}, 0, 1, plan));
 }
 
+TEST(EdgeContraction, AnInnerFaceIsNeverExposedAsHull) {
+  // Tet (0, 1, 2, 3) stands on the hull face (0, 2, 3); tet (1, 2, 3, 4) lies beyond its face
+  // (1, 2, 3). Merging 0 into 1 would leave (1, 2, 3) covered by one tet: a new hull face.
+  // The link of 1 afterwards, (2, 3, 4), is a disk, so only this rule refuses it (replace()
+  // would find the cavity face (1, 2, 3) uncovered: cow --tolerance 0.5% met it).
+  TetMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {0.3, 0.3, 0.5}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0.6}};
+  mesh.tets = {{0, 1, 2, 3}, {1, 2, 3, 4}};
+  mesh.tet_region.assign(mesh.tets.size(), 1);
+  orient(mesh);
+  const TetTopology topology(mesh);
+  const std::vector<VertexRole> roles(mesh.vertices.size(), VertexRole::surface);
+  const std::vector<uint8_t> pending(mesh.vertices.size(), 0);
+  const ConstraintFn anywhere = [](int32_t, const Vec3& p) { return ConstraintPoint{p, {0, 0, 1}}; };
+  ContractionPlan plan;
+  EXPECT_FALSE(plan_edge_contraction(topology, mesh.vertices, roles, pending, anywhere, 0, 1, plan));
+}
+
 TEST(EdgeContraction, LinkIsASphereOrADisk) {
   using Faces = std::vector<std::array<int32_t, 3>>;
   const Faces tetrahedron{{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
