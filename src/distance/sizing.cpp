@@ -130,6 +130,8 @@ struct BoundarySizing::Impl {
     return false;
   }
 
+  // Visits (triangle, whole) for every triangle within `radius` of p; whole: all of it lies
+  // in the ball (its node's box does).
   template <typename Visit>
   void for_each_within(const Vec3& p, double radius, const Visit& visit) const {
     if (bvh.nodes.empty()) return;
@@ -140,17 +142,78 @@ struct BoundarySizing::Impl {
     while (top > 0) {
       const auto& node = bvh.nodes[stack[--top]];
       if (node.box.squared_distance(p) > r2) continue;
+      if (farthest_squared(p, node.box) <= r2) {
+        for (int32_t i = node.begin; i < node.end; ++i) visit(bvh.order[i], true);
+        continue;
+      }
       if (node.first_child < 0) {
         for (int32_t i = node.begin; i < node.end; ++i) {
           const int32_t t = bvh.order[i];
           const auto& v = corners[t];
-          if (closest_point_on_triangle(p, v[0], v[1], v[2]).squared_distance <= r2) visit(t);
+          if (closest_point_on_triangle(p, v[0], v[1], v[2]).squared_distance <= r2) visit(t, false);
         }
         continue;
       }
       stack[top++] = node.first_child + 1;
       stack[top++] = node.first_child;
     }
+  }
+
+  static double farthest_squared(const Vec3& p, const Box3& box) {
+    double d2 = 0.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double g = std::max(std::abs(p[axis] - box.min[axis]), std::abs(p[axis] - box.max[axis]));
+      d2 += g * g;
+    }
+    return d2;
+  }
+
+  // The half spread of the heights in the ball, or as soon as it exceeds `limit`, a value above it.
+  double deviation(const Vec3& p, double radius, double limit) const {
+    struct Near {
+      int32_t triangle;
+      bool whole;
+    };
+    std::vector<Near> near;
+    near.reserve(64);
+    Vec3 normal_sum{};
+    double weight_sum = 0.0;
+    const double disk_area = std::numbers::pi * radius * radius;
+    for_each_within(p, radius, [&](int32_t t, bool whole) {
+      const auto& v = corners[static_cast<std::size_t>(t)];
+      const double r2 = radius * radius;
+      whole = whole || (squared_norm(v[0] - p) <= r2 && squared_norm(v[1] - p) <= r2 && squared_norm(v[2] - p) <= r2);
+      near.push_back({t, whole});
+      const Vec3 area_vector = triangle_area_vector(v[0], v[1], v[2]);
+      const double area = 0.5 * norm(area_vector);
+      if (area <= 0.0) return;
+      // A large triangle counts for the disk it can show inside the ball at most.
+      const double weight = std::min(area, disk_area);
+      normal_sum += (weight / area * 0.5) * area_vector;
+      weight_sum += weight;
+    });
+    if (near.empty()) return 0.0;
+    const double agreement = norm(normal_sum);
+    if (!(agreement > 0.5 * weight_sum)) return kInfinity;  // opposite sides or a fold in the ball
+    const Vec3 normal = normal_sum / agreement;
+    double lo = kInfinity;
+    double hi = -kInfinity;
+    for (const Near& n : near) {
+      const auto& v = corners[static_cast<std::size_t>(n.triangle)];
+      if (n.whole) {  // the corners give the range
+        for (const Vec3& q : v) {
+          const double h = dot(normal, q - p);
+          lo = std::min(lo, h);
+          hi = std::max(hi, h);
+        }
+      } else {
+        const auto [a, b] = height_range_in_ball(v[0], v[1], v[2], p, radius, normal);
+        lo = std::min(lo, a);
+        hi = std::max(hi, b);
+      }
+      if (0.5 * (hi - lo) > limit) break;
+    }
+    return 0.5 * (hi - lo);
   }
 };
 
@@ -207,7 +270,7 @@ int64_t BoundarySizing::require(std::span<const Vec3> points, std::span<const do
     throw InvalidInput("sizing: require() needs one radius and one edge per point");
   int64_t lowered = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    m.for_each_within(points[i], radii[i], [&](int32_t t) {
+    m.for_each_within(points[i], radii[i], [&](int32_t t, bool) {
       const auto k = static_cast<std::size_t>(t);
       const double wanted = std::max(edges[i], m.finest_edge[k]);
       if (wanted < m.required_edge[k]) {
@@ -221,42 +284,14 @@ int64_t BoundarySizing::require(std::span<const Vec3> points, std::span<const do
 }
 
 double BoundarySizing::deviation_from_plane(const Vec3& p, double radius) const {
-  const Impl& m = *impl_;
-  std::vector<int32_t> near;
-  near.reserve(64);
-  Vec3 normal_sum{};
-  double weight_sum = 0.0;
-  const double disk_area = std::numbers::pi * radius * radius;
-  m.for_each_within(p, radius, [&](int32_t t) {
-    near.push_back(t);
-    const auto& v = m.corners[static_cast<std::size_t>(t)];
-    const Vec3 area_vector = triangle_area_vector(v[0], v[1], v[2]);
-    const double area = 0.5 * norm(area_vector);
-    if (area <= 0.0) return;
-    // A large triangle counts for the disk it can show inside the ball at most.
-    const double weight = std::min(area, disk_area);
-    normal_sum += (weight / area * 0.5) * area_vector;
-    weight_sum += weight;
-  });
-  if (near.empty()) return 0.0;
-  const double agreement = norm(normal_sum);
-  if (!(agreement > 0.5 * weight_sum)) return kInfinity;  // opposite sides or a fold in the ball
-  const Vec3 normal = normal_sum / agreement;
-  double lo = kInfinity;
-  double hi = -kInfinity;
-  for (const int32_t t : near) {
-    const auto& v = m.corners[static_cast<std::size_t>(t)];
-    const auto [a, b] = height_range_in_ball(v[0], v[1], v[2], p, radius, normal);
-    lo = std::min(lo, a);
-    hi = std::max(hi, b);
-  }
-  return 0.5 * (hi - lo);
+  return impl_->deviation(p, radius, kInfinity);
 }
 
 bool BoundarySizing::wants_split(const Vec3& centroid, double mean_edge) const {
   const SizingParams& params = impl_->params;
   if (params.tolerance <= 0.0) return true;
-  return deviation_from_plane(centroid, params.reach_factor * mean_edge) > params.deviation_factor * params.tolerance;
+  const double limit = params.deviation_factor * params.tolerance;
+  return impl_->deviation(centroid, params.reach_factor * mean_edge, limit) > limit;
 }
 
 }  // namespace tetpress

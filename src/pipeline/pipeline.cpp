@@ -16,6 +16,7 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -401,9 +402,28 @@ class PipelineRun {
   }
 
   // The BMT grid refined near the boundary, as result_.mesh.
+  // The tolerance's deviation test for a grid tet, remembered across passes: a later pass
+  // asks the same tets first (the grid is deterministic), so it looks them up. New answers go
+  // to `fresh` (one list per thread) and join the memo after the grid.
+  struct DeviationDecision {
+    std::array<double, 4> key;  // centroid, mean edge
+    bool split;
+  };
+  using FreshDecisions = tbb::enumerable_thread_specific<std::vector<DeviationDecision>>;
+  bool flat_enough_memo(const Vec3& centroid, double radius, FreshDecisions& fresh) const {
+    const std::array<double, 4> key{centroid.x, centroid.y, centroid.z, radius};
+    const auto it = std::lower_bound(deviation_memo_.begin(), deviation_memo_.end(), key,
+                                     [](const DeviationDecision& d, const std::array<double, 4>& k) { return d.key < k; });
+    if (it != deviation_memo_.end() && it->key == key) return it->split;
+    const bool split = sizing_->wants_split(centroid, radius);
+    fresh.local().push_back({key, split});
+    return split;
+  }
+
   void grid() {
     report(progress_, "grid", 0.0);
     const double finest_edge = stats_.finest_edge_length;
+    FreshDecisions fresh_decisions;
     {
       const StageClock clock(stats_, "grid");
       const BmtGrid grid = build_bmt(box_, grid_params_, [&](const Vec3& centroid, double radius) {
@@ -413,7 +433,7 @@ class PipelineRun {
         if (sizing_) {
           const double edge = radius / (1.0 + 1e-9);
           if (sizing_->required_within(centroid, radius, edge)) return true;
-          if (sizing_->finer_within(centroid, radius, edge)) return sizing_->wants_split(centroid, radius);
+          if (sizing_->finer_within(centroid, radius, edge)) return flat_enough_memo(centroid, radius, fresh_decisions);
         } else if (radius > finest_edge * (1.0 + 1e-9)) {
           return true;
         }
@@ -425,6 +445,11 @@ class PipelineRun {
       });
       stats_.grid_split_diamonds = static_cast<int64_t>(grid.split_count());
       result_.mesh = extract_bmt_mesh(grid);
+      if (options_.tolerance > 0.0 && options_.tolerance_passes > 1) {
+        for (auto& list : fresh_decisions) deviation_memo_.insert(deviation_memo_.end(), list.begin(), list.end());
+        tbb::parallel_sort(deviation_memo_.begin(), deviation_memo_.end(),
+                           [](const DeviationDecision& a, const DeviationDecision& b) { return a.key < b.key; });
+      }
     }
     stats_.grid_tets = static_cast<int64_t>(result_.mesh.tets.size());
     stats_.grid_vertices = static_cast<int64_t>(result_.mesh.vertices.size());
@@ -794,6 +819,7 @@ class PipelineRun {
   BmtParams grid_params_;
   std::vector<double> medial_radius_;
   std::optional<BoundarySizing> sizing_;  // MeshOptions::tolerance or region_edges
+  std::vector<DeviationDecision> deviation_memo_;  // sorted by key (flat_enough_memo)
   int deepest_region_level_ = 0;          // the level of the finest region edge (0: none)
   std::optional<BoundaryDistance> distance_;
   BoundaryModel hull_;
