@@ -91,6 +91,15 @@ struct Box3 {
   constexpr Vec3 size() const { return max - min; }
   constexpr Vec3 center() const { return 0.5 * (min + max); }
   inline double diagonal() const { return empty() ? 0.0 : norm(max - min); }
+  // Squared distance from p to the farthest point of the box.
+  inline double farthest_squared_distance(const Vec3& p) const {
+    double d2 = 0.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double g = std::max(std::abs(p[axis] - min[axis]), std::abs(p[axis] - max[axis]));
+      d2 += g * g;
+    }
+    return d2;
+  }
   // Squared distance from p to the box (0 inside).
   constexpr double squared_distance(const Vec3& p) const {
     double d2 = 0.0;

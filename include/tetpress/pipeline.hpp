@@ -31,7 +31,7 @@ struct MeshOptions {
   double edge_length = 0.0;
   int min_level = 0;          // every tet is refined at least this far (bisections)
   // Sizing (BoundarySizing): a fidelity budget H in model units (0: off): near the boundary,
-  // tets finer than max_level / edge_length are split only where the input deviates from a
+  // tets coarser than max_level / edge_length are split only where the input deviates from a
   // plane by more than about H (SizingParams); with neither max_level nor edge_length given,
   // the finest edge is H itself. sizing.tolerance is set from this.
   double tolerance = 0.0;

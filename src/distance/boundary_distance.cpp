@@ -34,14 +34,7 @@ struct Candidate {  // best so far in a nearest search
   PointTriangleResult r;
 };
 
-double farthest_squared(const Vec3& p, const Vec3& lo, const Vec3& hi) {
-  double d2 = 0.0;
-  for (int axis = 0; axis < 3; ++axis) {
-    const double g = std::max(std::abs(p[axis] - lo[axis]), std::abs(p[axis] - hi[axis]));
-    d2 += g * g;
-  }
-  return d2;
-}
+double farthest_squared(const Vec3& p, const Vec3& lo, const Vec3& hi) { return Box3{lo, hi}.farthest_squared_distance(p); }
 
 double corner_angle(const Vec3& a, const Vec3& b, const Vec3& c) {  // angle at a
   const Vec3 u = b - a;

@@ -142,7 +142,7 @@ struct BoundarySizing::Impl {
     while (top > 0) {
       const auto& node = bvh.nodes[stack[--top]];
       if (node.box.squared_distance(p) > r2) continue;
-      if (farthest_squared(p, node.box) <= r2) {
+      if (node.box.farthest_squared_distance(p) <= r2) {
         for (int32_t i = node.begin; i < node.end; ++i) visit(bvh.order[i], true);
         continue;
       }
@@ -157,15 +157,6 @@ struct BoundarySizing::Impl {
       stack[top++] = node.first_child + 1;
       stack[top++] = node.first_child;
     }
-  }
-
-  static double farthest_squared(const Vec3& p, const Box3& box) {
-    double d2 = 0.0;
-    for (int axis = 0; axis < 3; ++axis) {
-      const double g = std::max(std::abs(p[axis] - box.min[axis]), std::abs(p[axis] - box.max[axis]));
-      d2 += g * g;
-    }
-    return d2;
   }
 
   // The half spread of the heights in the ball, or as soon as it exceeds `limit`, a value above it.

@@ -344,7 +344,7 @@ class PipelineRun {
     stats_.coarse_cell = bmt_coarse_cell(box_, grid_params_);
     const int global_level = choose_level(box_, options_, stats_.coarse_cell);
     stats_.global_edge_length = bmt_mean_edge_length(stats_.coarse_cell, global_level);
-    const double coarsest_finest_edge = sizing(global_level);
+    const double largest_finest_edge = sizing(global_level);
     grid_params_.max_level = std::max(global_level, deepest_region_level_);
     if (grid_params_.min_level > grid_params_.max_level) grid_params_.min_level = grid_params_.max_level;
     stats_.max_level = grid_params_.max_level;
@@ -355,7 +355,7 @@ class PipelineRun {
     if (options_.feature_levels > 0) {
       const StageClock clock(stats_, "feature size");
       FeatureSizeParams feature_params;
-      feature_params.max_radius_fraction = std::min(0.5, 2.0 * coarsest_finest_edge / box_.diagonal());
+      feature_params.max_radius_fraction = std::min(0.5, 2.0 * largest_finest_edge / box_.diagonal());
       // Thin parts (inner radius) and narrow gaps or pockets (outer radius) alike.
       medial_radius_ = inner_medial_radius(model_, *distance_, feature_params);
       const std::vector<double> outer = outer_medial_radius(model_, *distance_, feature_params);
@@ -401,7 +401,6 @@ class PipelineRun {
     return largest;
   }
 
-  // The BMT grid refined near the boundary, as result_.mesh.
   // The tolerance's deviation test for a grid tet, remembered across passes: a later pass
   // asks the same tets first (the grid is deterministic), so it looks them up. New answers go
   // to `fresh` (one list per thread) and join the memo after the grid.
@@ -420,6 +419,7 @@ class PipelineRun {
     return split;
   }
 
+  // The BMT grid refined near the boundary, as result_.mesh.
   void grid() {
     report(progress_, "grid", 0.0);
     const double finest_edge = stats_.finest_edge_length;
@@ -668,15 +668,26 @@ class PipelineRun {
     report(progress_, "improve", 1.0);
   }
 
-  // MeshOptions::tolerance, after a full run: the boundary points (vertices and face
-  // centroids) of result_.mesh farther than H from the input (halted vertices, creases, facets
-  // too coarse for the curvature) make the input triangles around them require a finer edge,
-  // in proportion to how far beyond H they are; true when the stages are to run again.
-  bool refine_where_beyond_tolerance(int pass) {
-    if (!sizing_ || options_.tolerance <= 0.0 || pass >= options_.tolerance_passes || !stats_.improved) return false;
-    const StageClock clock(stats_, "tolerance check");
+  // Where the boundary is beyond the tolerance: points there, a radius around them and the
+  // edge wanted there (tolerance_misses).
+  struct ToleranceMisses {
+    std::vector<Vec3> points;
+    std::vector<double> radii;
+    std::vector<double> edges;
+    double worst = 0.0;  // the largest distance seen, either way
+    // A miss by `distance` next to a mesh face with this longest edge: the faces around ask
+    // for an edge that would bring it to half the tolerance (the error grows about linearly
+    // with the edge there: halted vertices, creases), at least one level finer.
+    void add(const Vec3& p, double longest_edge, double distance, double tolerance) {
+      points.push_back(p);
+      radii.push_back(2.0 * longest_edge);
+      edges.push_back(std::min(longest_edge * std::pow(2.0, -1.0 / 3.0), longest_edge * 0.5 * tolerance / distance));
+    }
+  };
+
+  // The boundary faces of result_.mesh: on one tet, or between tets of different labels.
+  std::vector<std::array<int32_t, 3>> boundary_faces_of_result() const {
     const TetMesh& mesh = result_.mesh;
-    // Boundary faces: on one tet, or between tets of different labels.
     struct Face {
       std::array<int32_t, 3> v;
       int32_t tet;
@@ -701,24 +712,34 @@ class PipelineRun {
       if (j - i == 1 || (j - i == 2 && label(faces[i].tet) != label(faces[i + 1].tet))) boundary.push_back(faces[i].v);
       i = j;
     }
-    std::vector<uint8_t> vertex_bad(mesh.vertices.size(), 0);
-    std::vector<Vec3> points;
-    std::vector<double> radii;
-    std::vector<double> edges;
-    const double tolerance = options_.tolerance;
-    // The distance to the input, or for an open or self-intersecting model to the boundary of
-    // its winding solid (caps over holes, plates around sheets).
+    return boundary;
+  }
+
+  double longest_edge(const std::array<int32_t, 3>& f) const {
+    const auto& x = result_.mesh.vertices;
+    const Vec3& a = x[static_cast<std::size_t>(f[0])];
+    const Vec3& b = x[static_cast<std::size_t>(f[1])];
+    const Vec3& c = x[static_cast<std::size_t>(f[2])];
+    return std::max({norm(b - a), norm(c - b), norm(a - c)});
+  }
+
+  // Mesh to input: each boundary face's corners and the inner points of its barycentric grid
+  // of side 1/4, measured to the input, or for an open or self-intersecting model to the
+  // boundary of its winding solid (caps over holes, plates around sheets).
+  void mesh_to_input_misses(const std::vector<std::array<int32_t, 3>>& boundary, ToleranceMisses& misses) const {
+    const TetMesh& mesh = result_.mesh;
     const auto to_input = [&](const Vec3& p) {
       return solid_ ? norm(solid_->nearest_point(p).closest - p) : distance_->closest(p).distance;
     };
-    std::vector<double> vertex_distance(mesh.vertices.size(), -1.0);
-    tbb::parallel_for(std::size_t{0}, boundary.size(), [&](std::size_t i) {
-      for (const int32_t v : boundary[i]) {
-        if (vertex_distance[static_cast<std::size_t>(v)] < 0.0)
-          vertex_distance[static_cast<std::size_t>(v)] = to_input(mesh.vertices[static_cast<std::size_t>(v)]);
-      }
+    std::vector<int32_t> corners;
+    for (const auto& f : boundary) corners.insert(corners.end(), f.begin(), f.end());
+    std::sort(corners.begin(), corners.end());
+    corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+    std::vector<double> vertex_distance(mesh.vertices.size(), 0.0);
+    tbb::parallel_for(std::size_t{0}, corners.size(), [&](std::size_t i) {
+      const auto v = static_cast<std::size_t>(corners[i]);
+      vertex_distance[v] = to_input(mesh.vertices[v]);
     });
-    // Per face: its corners and the inner points of its barycentric grid of side 1/4.
     std::vector<double> face_distance(boundary.size());
     tbb::parallel_for(std::size_t{0}, boundary.size(), [&](std::size_t i) {
       const auto& f = boundary[i];
@@ -738,64 +759,68 @@ class PipelineRun {
       }
       face_distance[i] = d;
     });
-    double worst = 0.0;
     for (std::size_t i = 0; i < boundary.size(); ++i) {
-      worst = std::max(worst, face_distance[i]);
-      if (face_distance[i] <= tolerance) continue;
+      misses.worst = std::max(misses.worst, face_distance[i]);
+      if (face_distance[i] <= options_.tolerance) continue;
       const auto& f = boundary[i];
-      const Vec3& a = mesh.vertices[static_cast<std::size_t>(f[0])];
-      const Vec3& b = mesh.vertices[static_cast<std::size_t>(f[1])];
-      const Vec3& c = mesh.vertices[static_cast<std::size_t>(f[2])];
-      const double longest = std::max({norm(b - a), norm(c - b), norm(a - c)});
-      points.push_back((a + b + c) / 3.0);
-      radii.push_back(2.0 * longest);
-      // The error grows about linearly with the edge here (it is not the chord error's
-      // square): aim at half the tolerance, at least one level finer.
-      edges.push_back(std::min(longest * std::pow(2.0, -1.0 / 3.0), longest * 0.5 * tolerance / face_distance[i]));
+      const Vec3 centroid = (mesh.vertices[static_cast<std::size_t>(f[0])] + mesh.vertices[static_cast<std::size_t>(f[1])] +
+                             mesh.vertices[static_cast<std::size_t>(f[2])]) / 3.0;
+      misses.add(centroid, longest_edge(f), face_distance[i], options_.tolerance);
     }
-    // The other way: input points (corners, edge midpoints, centroids) farther than H from the
-    // mesh boundary (a crease or a tip the mesh cuts off); the mesh face nearest to them gives
-    // the edge. Not for a winding solid: its internal triangles are meant to stay inside.
-    if (!solid_) {
-      BoundaryModel surface;
-      surface.vertices = mesh.vertices;
-      surface.triangles = boundary;
-      surface.triangle_regions.assign(boundary.size(), RegionPair{1, 0});
-      surface.source = model_.source;
-      const BoundaryDistance to_mesh(surface);
-      std::vector<Vec3> samples(model_.vertices);
-      for (const Triangle& t : model_.triangles) {
-        const Vec3& a = model_.vertices[static_cast<std::size_t>(t[0])];
-        const Vec3& b = model_.vertices[static_cast<std::size_t>(t[1])];
-        const Vec3& c = model_.vertices[static_cast<std::size_t>(t[2])];
-        samples.push_back((a + b + c) / 3.0);
-        samples.push_back(0.5 * (a + b));
-        samples.push_back(0.5 * (b + c));
-        samples.push_back(0.5 * (c + a));
-      }
-      std::vector<NearestResult> nearest(samples.size());
-      tbb::parallel_for(std::size_t{0}, samples.size(), [&](std::size_t i) { nearest[i] = to_mesh.closest(samples[i]); });
-      for (std::size_t i = 0; i < samples.size(); ++i) {
-        const double d = nearest[i].distance;
-        worst = std::max(worst, d);
-        if (!(d > tolerance) || nearest[i].triangle < 0) continue;
-        const auto& f = boundary[static_cast<std::size_t>(nearest[i].triangle)];
-        const Vec3& a = mesh.vertices[static_cast<std::size_t>(f[0])];
-        const Vec3& b = mesh.vertices[static_cast<std::size_t>(f[1])];
-        const Vec3& c = mesh.vertices[static_cast<std::size_t>(f[2])];
-        const double longest = std::max({norm(b - a), norm(c - b), norm(a - c)});
-        points.push_back(samples[i]);
-        radii.push_back(2.0 * longest);
-        edges.push_back(std::min(longest * std::pow(2.0, -1.0 / 3.0), longest * 0.5 * tolerance / d));
-      }
+  }
+
+  // Input to mesh: the input's corners, edge midpoints and centroids farther than H from the
+  // mesh boundary (a crease or a tip the mesh cuts off); the mesh face nearest to each gives
+  // the edge. Not for a winding solid: its internal triangles are meant to stay inside.
+  void input_to_mesh_misses(const std::vector<std::array<int32_t, 3>>& boundary, ToleranceMisses& misses) const {
+    if (solid_) return;
+    BoundaryModel surface;
+    surface.vertices = result_.mesh.vertices;
+    surface.triangles = boundary;
+    surface.triangle_regions.assign(boundary.size(), RegionPair{1, 0});
+    surface.source = model_.source;
+    const BoundaryDistance to_mesh(surface);
+    std::vector<Vec3> samples(model_.vertices);
+    for (const Triangle& t : model_.triangles) {
+      const Vec3& a = model_.vertices[static_cast<std::size_t>(t[0])];
+      const Vec3& b = model_.vertices[static_cast<std::size_t>(t[1])];
+      const Vec3& c = model_.vertices[static_cast<std::size_t>(t[2])];
+      samples.push_back((a + b + c) / 3.0);
+      samples.push_back(0.5 * (a + b));
+      samples.push_back(0.5 * (b + c));
+      samples.push_back(0.5 * (c + a));
     }
-    spdlog::debug("tolerance: worst boundary face {:.4g} from the input (H {:.4g})", worst, tolerance);
-    if (points.empty()) return false;
-    const int64_t lowered = sizing_->require(points, radii, edges);
-    spdlog::info("tolerance: {} boundary points farther than {:.4g} from the input or the input from them (up to {:.4g}); {} input triangles "
-                 "require finer edges: meshing again (pass {})",
-                 points.size(), tolerance, worst, lowered, pass + 1);
-    if (lowered == 0) return false;  // at the finest edge already: nothing finer to ask for
+    std::vector<NearestResult> nearest(samples.size());
+    tbb::parallel_for(std::size_t{0}, samples.size(), [&](std::size_t i) { nearest[i] = to_mesh.closest(samples[i]); });
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const double d = nearest[i].distance;
+      misses.worst = std::max(misses.worst, d);
+      if (!(d > options_.tolerance) || nearest[i].triangle < 0) continue;
+      misses.add(samples[i], longest_edge(boundary[static_cast<std::size_t>(nearest[i].triangle)]), d, options_.tolerance);
+    }
+  }
+
+  // MeshOptions::tolerance, after a full run: where the boundary of result_.mesh and the input
+  // are farther apart than H (halted vertices, creases, facets too coarse for the curvature),
+  // the input triangles around require a finer edge; true when the stages are to run again.
+  bool refine_where_beyond_tolerance(int pass) {
+    if (!sizing_ || options_.tolerance <= 0.0 || pass >= options_.tolerance_passes || !stats_.improved) return false;
+    const StageClock clock(stats_, "tolerance check");
+    const std::vector<std::array<int32_t, 3>> boundary = boundary_faces_of_result();
+    ToleranceMisses misses;
+    mesh_to_input_misses(boundary, misses);
+    input_to_mesh_misses(boundary, misses);
+    spdlog::debug("tolerance: the boundary and the input up to {:.4g} apart (H {:.4g})", misses.worst, options_.tolerance);
+    if (misses.points.empty()) return false;
+    const int64_t lowered = sizing_->require(misses.points, misses.radii, misses.edges);
+    if (lowered == 0) {
+      spdlog::info("tolerance: {} boundary points beyond {:.4g} (up to {:.4g}) where the edges are the finest already",
+                   misses.points.size(), options_.tolerance, misses.worst);
+      return false;
+    }
+    spdlog::info("tolerance: {} boundary points farther than {:.4g} from the input or the input from them (up to "
+                 "{:.4g}); {} input triangles require finer edges: meshing again (pass {})",
+                 misses.points.size(), options_.tolerance, misses.worst, lowered, pass + 1);
     result_.mesh = TetMesh{};  // the stats stay: the next pass overwrites them
     result_.marked.clear();
     result_.arrived.clear();
