@@ -341,7 +341,7 @@ int run_mesh(const MeshCommandOptions& options) {
   MeshOptions mesh_options;
   mesh_options.max_level = options.max_level;
   mesh_options.edge_length = parse_length(options.edge_length, check.bbox.diagonal(), "--edge-length");
-  mesh_options.tolerance = parse_length(options.tolerance, check.bbox.diagonal(), "--tolerance");
+  mesh_options.sizing.tolerance = parse_length(options.tolerance, check.bbox.diagonal(), "--tolerance");
   for (const std::string& text : options.region_edges)
     mesh_options.region_edges.push_back(parse_region_edge(text, model, check.bbox.diagonal()));
   mesh_options.min_level = options.min_level;

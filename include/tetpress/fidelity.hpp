@@ -39,6 +39,9 @@ struct Fidelity {
 };
 
 // The mesh boundary is every hull face and every face between two labels (as tetquality).
+// As a BoundaryModel on the mesh's vertices: each face with its region pair {a, b} (the faces'
+// normals point from the larger label a into the smaller b; boundary_faces()).
+BoundaryModel mesh_boundary(const TetMesh& mesh);
 Fidelity measure_fidelity(const BoundaryModel& input, const TetMesh& mesh, const FidelityParams& params = {});
 
 // The fidelity of one interface: the mesh faces between regions a and b (a hull face is

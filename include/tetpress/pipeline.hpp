@@ -30,11 +30,10 @@ struct MeshOptions {
   int max_level = -1;
   double edge_length = 0.0;
   int min_level = 0;          // every tet is refined at least this far (bisections)
-  // Sizing (BoundarySizing): a fidelity budget H in model units (0: off): near the boundary,
-  // tets coarser than max_level / edge_length are split only where the input deviates from a
-  // plane by more than about H (SizingParams); with neither max_level nor edge_length given,
-  // the finest edge is H itself. sizing.tolerance is set from this.
-  double tolerance = 0.0;
+  // Sizing (BoundarySizing): sizing.tolerance is a fidelity budget H in model units (0: off):
+  // near the boundary, tets coarser than max_level / edge_length are split only where the input
+  // deviates from a plane by more than about H (SizingParams); with neither max_level nor
+  // edge_length given, the finest edge is H itself.
   SizingParams sizing;
   // With a tolerance: after the improvement, where the boundary is farther than H from the
   // input, the triangles there require finer edges and the stages from the grid on run again,
@@ -78,7 +77,7 @@ struct PipelineStats {
   int feature_max_level = 0;      // the deepest level allowed in thin parts
   double finest_edge_length = 0;  // mean edge length of a tet at max_level (the finest asked for anywhere)
   double global_edge_length = 0;  // ... of the global setting (larger where only a region asks for finer)
-  double tolerance = 0;           // MeshOptions::tolerance (0: off)
+  double tolerance = 0;           // MeshOptions::sizing.tolerance (0: off)
   int tolerance_passes = 1;       // how many times the stages from the grid on ran
   double coarse_cell = 0;
   int64_t grid_tets = 0;

@@ -62,8 +62,6 @@ class BoundarySizing {
   // (centroid, mean edge): the deviation test (true without a tolerance).
   bool wants_split(const Vec3& centroid, double mean_edge) const;
 
-  const SizingParams& params() const;
-
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -169,10 +169,10 @@ struct BoundarySizing::Impl {
     near.reserve(64);
     Vec3 normal_sum{};
     double weight_sum = 0.0;
-    const double disk_area = std::numbers::pi * radius * radius;
+    const double r2 = radius * radius;
+    const double disk_area = std::numbers::pi * r2;
     for_each_within(p, radius, [&](int32_t t, bool whole) {
       const auto& v = corners[static_cast<std::size_t>(t)];
-      const double r2 = radius * radius;
       whole = whole || (squared_norm(v[0] - p) <= r2 && squared_norm(v[1] - p) <= r2 && squared_norm(v[2] - p) <= r2);
       near.push_back({t, whole});
       const Vec3 area_vector = triangle_area_vector(v[0], v[1], v[2]);
@@ -243,8 +243,6 @@ BoundarySizing::BoundarySizing(const BoundaryModel& model, std::vector<double> f
 BoundarySizing::~BoundarySizing() = default;
 BoundarySizing::BoundarySizing(BoundarySizing&&) noexcept = default;
 BoundarySizing& BoundarySizing::operator=(BoundarySizing&&) noexcept = default;
-
-const SizingParams& BoundarySizing::params() const { return impl_->params; }
 
 bool BoundarySizing::finer_within(const Vec3& p, double radius, double edge) const {
   return impl_->below_within(p, radius, edge, impl_->finest_edge, impl_->node_finest);

@@ -224,7 +224,9 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
   return result;
 }
 
-BoundaryModel boundary_of(const TetMesh& mesh) {
+}  // namespace
+
+BoundaryModel mesh_boundary(const TetMesh& mesh) {
   BoundaryModel surface;
   surface.vertices = mesh.vertices;
   surface.source = "mesh boundary";
@@ -237,13 +239,11 @@ BoundaryModel boundary_of(const TetMesh& mesh) {
   return surface;
 }
 
-}  // namespace
-
 FidelityReport measure_fidelity_report(const BoundaryModel& input, const TetMesh& mesh,
                                        const FidelityParams& params) {
   FidelityReport report;
   report.global.diagonal = bounding_box(input).diagonal();
-  const BoundaryModel surface = boundary_of(mesh);
+  const BoundaryModel surface = mesh_boundary(mesh);
   // The pairs of either side, sorted, and their counts.
   std::vector<PairKey> pairs;
   for (const RegionPair& regions : surface.triangle_regions) pairs.push_back(key_of(regions));

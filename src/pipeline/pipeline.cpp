@@ -24,6 +24,7 @@
 #include "tetpress/distance.hpp"
 #include "tetpress/errors.hpp"
 #include "tetpress/face_pairs.hpp"
+#include "tetpress/fidelity.hpp"
 #include "tetpress/improve.hpp"
 #include "tetpress/junction_curves.hpp"
 #include "tetpress/winding_solid.hpp"
@@ -64,7 +65,7 @@ int choose_level(const Box3& box, const MeshOptions& options, double coarse_cell
   if (options.max_level >= 0) return options.max_level;
   // With only a tolerance, the finest edge is the tolerance (the sizing keeps it where needed).
   const double edge = options.edge_length > 0.0 ? options.edge_length
-                      : options.tolerance > 0.0 ? options.tolerance
+                      : options.sizing.tolerance > 0.0 ? options.sizing.tolerance
                                                 : 0.01 * box.diagonal();
   if (!std::isfinite(edge) || edge <= 0.0)
     throw InvalidInput(fmt::format("edge length {} is not a positive length", edge));
@@ -365,15 +366,16 @@ class PipelineRun {
     grid_params_.max_level = stats_.feature_max_level;
   }
 
-  // The sizing (MeshOptions::tolerance, region_edges) when asked for: each triangle's finest
+  // The sizing (MeshOptions::sizing.tolerance, region_edges) when asked for: each triangle's finest
   // edge (the smaller of its two regions' sizes); sets deepest_region_level_. Returns the
   // largest finest edge over the triangles (the global one without sizing).
   double sizing(int global_level) {
     const double global_edge = bmt_mean_edge_length(stats_.coarse_cell, global_level);
-    stats_.tolerance = options_.tolerance;
-    if (!(options_.tolerance >= 0.0) || !std::isfinite(options_.tolerance))
-      throw InvalidInput(fmt::format("tolerance {} is not a non-negative length", options_.tolerance));
-    if (options_.tolerance == 0.0 && options_.region_edges.empty()) return global_edge;
+    const double tolerance = options_.sizing.tolerance;
+    stats_.tolerance = tolerance;
+    if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
+      throw InvalidInput(fmt::format("tolerance {} is not a non-negative length", tolerance));
+    if (tolerance == 0.0 && options_.region_edges.empty()) return global_edge;
     std::map<int32_t, double> region_edge;  // region -> the finest edge of its level
     for (const RegionEdge& r : options_.region_edges) {
       if (!(r.edge_length > 0.0) || !std::isfinite(r.edge_length))
@@ -395,9 +397,7 @@ class PipelineRun {
       finest[t] = std::min(size_of(pair.from), size_of(pair.to));
     }
     const double largest = *std::max_element(finest.begin(), finest.end());
-    SizingParams params = options_.sizing;
-    params.tolerance = options_.tolerance;
-    sizing_.emplace(model_, std::move(finest), params);
+    sizing_.emplace(model_, std::move(finest), options_.sizing);
     return largest;
   }
 
@@ -445,7 +445,7 @@ class PipelineRun {
       });
       stats_.grid_split_diamonds = static_cast<int64_t>(grid.split_count());
       result_.mesh = extract_bmt_mesh(grid);
-      if (options_.tolerance > 0.0 && options_.tolerance_passes > 1) {
+      if (stats_.tolerance > 0.0 && options_.tolerance_passes > 1) {
         for (auto& list : fresh_decisions) deviation_memo_.insert(deviation_memo_.end(), list.begin(), list.end());
         tbb::parallel_sort(deviation_memo_.begin(), deviation_memo_.end(),
                            [](const DeviationDecision& a, const DeviationDecision& b) { return a.key < b.key; });
@@ -685,37 +685,7 @@ class PipelineRun {
     }
   };
 
-  // The boundary faces of result_.mesh: on one tet, or between tets of different labels.
-  std::vector<std::array<int32_t, 3>> boundary_faces_of_result() const {
-    const TetMesh& mesh = result_.mesh;
-    struct Face {
-      std::array<int32_t, 3> v;
-      int32_t tet;
-    };
-    std::vector<Face> faces;
-    faces.reserve(4 * mesh.tets.size());
-    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-      const Tet& tet = mesh.tets[t];
-      for (int f = 0; f < 4; ++f) {
-        std::array<int32_t, 3> v{tet[(f + 1) % 4], tet[(f + 2) % 4], tet[(f + 3) % 4]};
-        std::sort(v.begin(), v.end());
-        faces.push_back({v, static_cast<int32_t>(t)});
-      }
-    }
-    tbb::parallel_sort(faces.begin(), faces.end(),
-                       [](const Face& a, const Face& b) { return a.v < b.v || (a.v == b.v && a.tet < b.tet); });
-    const auto label = [&](int32_t t) { return mesh.tet_region.empty() ? 1 : mesh.tet_region[static_cast<std::size_t>(t)]; };
-    std::vector<std::array<int32_t, 3>> boundary;
-    for (std::size_t i = 0; i < faces.size();) {
-      std::size_t j = i + 1;
-      while (j < faces.size() && faces[j].v == faces[i].v) ++j;
-      if (j - i == 1 || (j - i == 2 && label(faces[i].tet) != label(faces[i + 1].tet))) boundary.push_back(faces[i].v);
-      i = j;
-    }
-    return boundary;
-  }
-
-  double longest_edge(const std::array<int32_t, 3>& f) const {
+  double longest_edge(const Triangle& f) const {
     const auto& x = result_.mesh.vertices;
     const Vec3& a = x[static_cast<std::size_t>(f[0])];
     const Vec3& b = x[static_cast<std::size_t>(f[1])];
@@ -726,7 +696,7 @@ class PipelineRun {
   // Mesh to input: each boundary face's corners and the inner points of its barycentric grid
   // of side 1/4, measured to the input, or for an open or self-intersecting model to the
   // boundary of its winding solid (caps over holes, plates around sheets).
-  void mesh_to_input_misses(const std::vector<std::array<int32_t, 3>>& boundary, ToleranceMisses& misses) const {
+  void mesh_to_input_misses(const std::vector<Triangle>& boundary, ToleranceMisses& misses) const {
     const TetMesh& mesh = result_.mesh;
     const auto to_input = [&](const Vec3& p) {
       return solid_ ? norm(solid_->nearest_point(p).closest - p) : distance_->closest(p).distance;
@@ -761,24 +731,20 @@ class PipelineRun {
     });
     for (std::size_t i = 0; i < boundary.size(); ++i) {
       misses.worst = std::max(misses.worst, face_distance[i]);
-      if (face_distance[i] <= options_.tolerance) continue;
+      if (face_distance[i] <= stats_.tolerance) continue;
       const auto& f = boundary[i];
       const Vec3 centroid = (mesh.vertices[static_cast<std::size_t>(f[0])] + mesh.vertices[static_cast<std::size_t>(f[1])] +
                              mesh.vertices[static_cast<std::size_t>(f[2])]) / 3.0;
-      misses.add(centroid, longest_edge(f), face_distance[i], options_.tolerance);
+      misses.add(centroid, longest_edge(f), face_distance[i], stats_.tolerance);
     }
   }
 
   // Input to mesh: the input's corners, edge midpoints and centroids farther than H from the
   // mesh boundary (a crease or a tip the mesh cuts off); the mesh face nearest to each gives
   // the edge. Not for a winding solid: its internal triangles are meant to stay inside.
-  void input_to_mesh_misses(const std::vector<std::array<int32_t, 3>>& boundary, ToleranceMisses& misses) const {
+  void input_to_mesh_misses(const BoundaryModel& surface, ToleranceMisses& misses) const {
     if (solid_) return;
-    BoundaryModel surface;
-    surface.vertices = result_.mesh.vertices;
-    surface.triangles = boundary;
-    surface.triangle_regions.assign(boundary.size(), RegionPair{1, 0});
-    surface.source = model_.source;
+    const std::vector<Triangle>& boundary = surface.triangles;
     const BoundaryDistance to_mesh(surface);
     std::vector<Vec3> samples(model_.vertices);
     for (const Triangle& t : model_.triangles) {
@@ -795,32 +761,34 @@ class PipelineRun {
     for (std::size_t i = 0; i < samples.size(); ++i) {
       const double d = nearest[i].distance;
       misses.worst = std::max(misses.worst, d);
-      if (!(d > options_.tolerance) || nearest[i].triangle < 0) continue;
-      misses.add(samples[i], longest_edge(boundary[static_cast<std::size_t>(nearest[i].triangle)]), d, options_.tolerance);
+      if (!(d > stats_.tolerance) || nearest[i].triangle < 0) continue;
+      misses.add(samples[i], longest_edge(boundary[static_cast<std::size_t>(nearest[i].triangle)]), d, stats_.tolerance);
     }
   }
 
-  // MeshOptions::tolerance, after a full run: where the boundary of result_.mesh and the input
+  // MeshOptions::sizing.tolerance, after a full run: where the boundary of result_.mesh and the input
   // are farther apart than H (halted vertices, creases, facets too coarse for the curvature),
   // the input triangles around require a finer edge; true when the stages are to run again.
   bool refine_where_beyond_tolerance(int pass) {
-    if (!sizing_ || options_.tolerance <= 0.0 || pass >= options_.tolerance_passes || !stats_.improved) return false;
+    if (!sizing_ || stats_.tolerance <= 0.0 || pass >= options_.tolerance_passes || !stats_.improved) return false;
     const StageClock clock(stats_, "tolerance check");
-    const std::vector<std::array<int32_t, 3>> boundary = boundary_faces_of_result();
+    BoundaryModel surface = mesh_boundary(result_.mesh);
     ToleranceMisses misses;
-    mesh_to_input_misses(boundary, misses);
-    input_to_mesh_misses(boundary, misses);
-    spdlog::debug("tolerance: the boundary and the input up to {:.4g} apart (H {:.4g})", misses.worst, options_.tolerance);
+    mesh_to_input_misses(surface.triangles, misses);
+    // One region is enough for the distances to it (no per-pair structures).
+    surface.triangle_regions.assign(surface.triangles.size(), RegionPair{1, 0});
+    input_to_mesh_misses(surface, misses);
+    spdlog::debug("tolerance: the boundary and the input up to {:.4g} apart (H {:.4g})", misses.worst, stats_.tolerance);
     if (misses.points.empty()) return false;
     const int64_t lowered = sizing_->require(misses.points, misses.radii, misses.edges);
     if (lowered == 0) {
       spdlog::info("tolerance: {} boundary points beyond {:.4g} (up to {:.4g}) where the edges are the finest already",
-                   misses.points.size(), options_.tolerance, misses.worst);
+                   misses.points.size(), stats_.tolerance, misses.worst);
       return false;
     }
     spdlog::info("tolerance: {} boundary points farther than {:.4g} from the input or the input from them (up to "
                  "{:.4g}); {} input triangles require finer edges: meshing again (pass {})",
-                 misses.points.size(), options_.tolerance, misses.worst, lowered, pass + 1);
+                 misses.points.size(), stats_.tolerance, misses.worst, lowered, pass + 1);
     result_.mesh = TetMesh{};  // the stats stay: the next pass overwrites them
     result_.marked.clear();
     result_.arrived.clear();
@@ -843,7 +811,7 @@ class PipelineRun {
   Box3 box_;
   BmtParams grid_params_;
   std::vector<double> medial_radius_;
-  std::optional<BoundarySizing> sizing_;  // MeshOptions::tolerance or region_edges
+  std::optional<BoundarySizing> sizing_;  // MeshOptions::sizing.tolerance or region_edges
   std::vector<DeviationDecision> deviation_memo_;  // sorted by key (flat_enough_memo)
   int deepest_region_level_ = 0;          // the level of the finest region edge (0: none)
   std::optional<BoundaryDistance> distance_;
