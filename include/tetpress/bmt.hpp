@@ -49,10 +49,18 @@ namespace tetpress {
 // Called concurrently from several threads; must be a pure function of its arguments.
 using BmtCriterion = std::function<bool(const Vec3& centroid, double radius)>;
 
+// Progress of a build: an estimate of the fraction done, in [0, 1), after each round (from
+// the diamonds split so far and the growth from one round to the next).
+using BmtProgressFn = std::function<void(double fraction)>;
+
 struct BmtParams {
   double coarse_cell = 0.0;  // side of a level-0 cube, model units; <= 0: longest box side / 4
   int max_level = 12;        // bisections from the Kuhn tets; no tet is split at this level
   int min_level = 0;         // every tet below this level is split, whatever the criterion
+  // The deepest level the lattice must hold (< max_level: max_level). A grid built for a
+  // coarse level and refined later (refine_bmt) to a finer one needs the finer lattice: the
+  // positions are the same (a lattice unit halves as its coordinates double).
+  int lattice_level = 0;
 };
 
 using LatticePoint = std::array<int32_t, 3>;
@@ -113,7 +121,16 @@ class BmtGrid {
 // below max_level meets the criterion. Deterministic for any thread count (oneTBB).
 // Throws InvalidInput on an empty or non-finite box, a bad level, or a level whose lattice
 // does not fit in 21 bits per coordinate.
-BmtGrid build_bmt(const Box3& box, const BmtParams& params, const BmtCriterion& criterion);
+BmtGrid build_bmt(const Box3& box, const BmtParams& params, const BmtCriterion& criterion,
+                  const BmtProgressFn& progress = {});
+
+// Refines a grid further with a criterion that asks for at least what the grid's own did
+// (e.g. the same criterion with a finer edge and params.max_level deeper): every leaf below
+// params.max_level is evaluated and the rounds go on as in build_bmt. The split set is then
+// the one build_bmt(box, params, criterion) makes, so the extracted mesh is the same, byte
+// for byte. Throws InvalidInput when params.max_level exceeds what the lattice holds.
+void refine_bmt(BmtGrid& grid, const BmtParams& params, const BmtCriterion& criterion,
+                const BmtProgressFn& progress = {});
 
 // The leaf tets of the hierarchy cut at `level` (-1 = the finest), in root order then depth
 // first, positively oriented (two vertices swapped where the Maubach order is negative);

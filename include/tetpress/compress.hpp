@@ -146,13 +146,16 @@ struct CompressResult {
 
 // Compresses `mesh` (positively oriented tets; int_cell_data "level" optional) so that the
 // vertices with marked[i] != 0 land on the boundary. max_level: the level that maps to mass 1
-// (>= every tet level). progress(step, arrived, marked) is called once per step.
+// (>= every tet level). progress(step, arrived, marked, steps_left) is called once per step;
+// steps_left estimates the steps still to come: over the marked vertices neither arrived nor
+// stuck, the most of (halted: the steps until it is stuck; else: its distance left at its
+// speed), at least 1 while any is left.
 // Throws InvalidInput on a bad mesh (index out of range, non-positive tet), a `marked` of the
 // wrong size, a tet with 4 marked vertices, a level above max_level, or bad parameters.
 CompressResult compress_to_boundary(
     const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level, const BoundaryQueryFn& boundary,
     const CompressParams& params = {},
-    const std::function<void(int step, int arrived, int total)>& progress = {});
+    const std::function<void(int step, int arrived, int total, int steps_left)>& progress = {});
 
 // Building blocks, exposed for tests.
 // Force on x_i from the edge spring (x_i, v_i)-(x_j, v_j) of rest length x0.

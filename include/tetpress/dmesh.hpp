@@ -66,6 +66,9 @@ using SignedDistanceFn = std::function<double(const Vec3&)>;
 using ClosestPointFn = std::function<Vec3(const Vec3&)>;
 
 struct DMeshParams {
+  // Called with an estimate of the fraction done (after the distances at the grid vertices,
+  // then after each pass); not part of the result.
+  std::function<void(double fraction)> progress;
   // Where the compression will land a vertex near the boundary: this function when set (the
   // point its boundary queries give), else x - phi(x) grad phi / |grad phi| by central differences.
   ClosestPointFn landing;

@@ -93,6 +93,8 @@ struct ImproveParams {
   double max_angle_weight = 0.5;     // w in q; 0: theta_min only
   double radius_ratio_weight = 250;  // rho in q, degrees per unit radius ratio; 0: no such term
   int max_rounds = 16;               // rounds of placement, smoothing and flips
+  // Called after each round with an estimate of the fraction done; not part of the result.
+  std::function<void(double fraction)> progress;
   int stall_rounds = 3;              // stop after this many rounds in a row that neither raise the
   double stall_quality_deg = 0.01;   // worst q by this much nor shrink the worklist
   bool flips = true;                 // edge removal and 2-3 flips

@@ -74,6 +74,7 @@ struct StageTiming {
 
 struct PipelineStats {
   int max_level = 0;              // the level of the finest edge asked for
+  int global_level = 0;           // the level of the global -l / -e (max_level without region edges)
   int feature_max_level = 0;      // the deepest level allowed in thin parts
   double finest_edge_length = 0;  // mean edge length of a tet at max_level (the finest asked for anywhere)
   double global_edge_length = 0;  // ... of the global setting (larger where only a region asks for finer)
@@ -134,5 +135,22 @@ struct PipelineResult {
 // valid mesh.
 PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& options,
                             const ProgressFn& progress = {});
+
+// One resolution of several: a finest level, or (max_level < 0) a finest edge length.
+struct PipelineResolution {
+  int max_level = -1;
+  double edge_length = 0.0;
+};
+
+// The stages at several resolutions (options.max_level / edge_length are not used), coarse
+// to fine: the distance structures and the thin-part sizes are built once and, without a
+// sizing (tolerance, region edges), the grid hierarchy of each level is the previous one
+// refined further. on_result gets each level's result as soon as it is done; it is the
+// result run_pipeline gives for that resolution alone, byte for byte. The stage times of the
+// shared structures are in the first level's stats. Throws as run_pipeline, and InvalidInput
+// when two resolutions give the same level.
+void run_pipeline_levels(const BoundaryModel& model, const MeshOptions& options,
+                         const std::vector<PipelineResolution>& resolutions,
+                         const std::function<void(PipelineResult&&)>& on_result, const ProgressFn& progress = {});
 
 }  // namespace tetpress

@@ -23,6 +23,9 @@ BmtGrid make_lattice(const Box3& box, const BmtParams& params) {
     throw InvalidInput("bmt: max level " + std::to_string(params.max_level) +
                        " outside [0, 60]");
   }
+  if (params.lattice_level < 0 || params.lattice_level > 60) {
+    throw InvalidInput("bmt: lattice level " + std::to_string(params.lattice_level) + " outside [0, 60]");
+  }
   if (params.min_level < 0 || params.min_level > params.max_level) {
     throw InvalidInput("bmt: min level " + std::to_string(params.min_level) +
                        " outside [0, max level " + std::to_string(params.max_level) + "]");
@@ -32,8 +35,9 @@ BmtGrid make_lattice(const Box3& box, const BmtParams& params) {
   BmtGrid g;
   g.coarse_cell = c;
   g.max_level = params.max_level;
-  g.lattice_shift = std::max(1, (params.max_level + 2) / 3);
+  g.lattice_shift = std::max(1, (std::max(params.max_level, params.lattice_level) + 2) / 3);
   const double side = static_cast<double>(int64_t{1} << g.lattice_shift);
+  const int lattice_level = std::max(params.max_level, params.lattice_level);
   const Vec3 size = box.size();
   const Vec3 center = box.center();
   for (int a = 0; a < 3; ++a) {
@@ -42,7 +46,7 @@ BmtGrid make_lattice(const Box3& box, const BmtParams& params) {
     if (n * side > static_cast<double>(bmt::kKeyMask)) {
       throw InvalidInput("bmt: " + std::to_string(static_cast<int64_t>(n)) +
                          " coarse cells of 2^" + std::to_string(g.lattice_shift) +
-                         " lattice units (max level " + std::to_string(params.max_level) +
+                         " lattice units (max level " + std::to_string(lattice_level) +
                          ") exceed the 21-bit lattice; use fewer levels or a larger coarse cell");
     }
     g.cells[static_cast<std::size_t>(a)] = static_cast<int32_t>(std::max(1.0, n));
@@ -59,9 +63,20 @@ BmtGrid make_lattice(const Box3& box, const BmtParams& params) {
 
 }  // namespace
 
-BmtGrid build_bmt(const Box3& box, const BmtParams& params, const BmtCriterion& criterion) {
+BmtGrid build_bmt(const Box3& box, const BmtParams& params, const BmtCriterion& criterion,
+                  const BmtProgressFn& progress) {
   BmtGrid grid = make_lattice(box, params);
+  refine_bmt(grid, params, criterion, progress);
+  return grid;
+}
+
+void refine_bmt(BmtGrid& grid, const BmtParams& params, const BmtCriterion& criterion, const BmtProgressFn& progress) {
   const int max_level = params.max_level;
+  if (max_level < 0 || max_level > 3 * grid.lattice_shift) {
+    throw InvalidInput("bmt: max level " + std::to_string(max_level) + " is deeper than the lattice holds (" +
+                       std::to_string(3 * grid.lattice_shift) + ")");
+  }
+  grid.max_level = std::max(grid.max_level, max_level);
   const int min_level = params.min_level;
   std::vector<double> mean_edge(static_cast<std::size_t>(max_level) + 1);
   for (int l = 0; l <= max_level; ++l) {
@@ -87,7 +102,20 @@ BmtGrid build_bmt(const Box3& box, const BmtParams& params, const BmtCriterion& 
   // group are not evaluated (the criterion is pure and `wanted` is deduplicated, so the
   // result is the same as evaluating every leaf, with fewer calls).
   tbb::enumerable_thread_specific<std::vector<uint64_t>> local_wanted;
-  if (max_level > 0) {
+  if (max_level > 0 && grid.split_count() > 0) {
+    // A grid refined before: every leaf below max_level is a candidate (in tet order; the
+    // wanted list is sorted before use, so the order does not matter).
+    std::vector<BmtTet> leaves;
+    for_each_bmt_tet(grid, -1, [&](const BmtTet& t, bool is_leaf) {
+      if (is_leaf && t.level < max_level) leaves.push_back(t);
+    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 256),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        auto& out = local_wanted.local();
+                        for (std::size_t i = range.begin(); i != range.end(); ++i)
+                          if (wants_split(leaves[i])) out.push_back(bmt::pack(leaves[i].refinement_midpoint()));
+                      });
+  } else if (max_level > 0) {
     const std::size_t cubes = grid.root_count() / 6;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cubes, 64),
                       [&](const tbb::blocked_range<std::size_t>& range) {
@@ -106,6 +134,18 @@ BmtGrid build_bmt(const Box3& box, const BmtParams& params, const BmtCriterion& 
 
   std::vector<uint64_t> wanted;
   std::vector<LatticePoint> added;
+  // The progress estimate: the diamonds split so far against those the levels left would
+  // add at the growth of the last round (about 2^(2/3) per level near a surface).
+  double split_so_far = 0.0, last_round = 0.0;
+  const auto estimate_progress = [&](double this_round) {
+    const double growth = last_round > 0.0 ? std::clamp(this_round / last_round, 1.0, 2.5) : 1.6;
+    const int levels_left = std::max(0, max_level - grid.refined_level());
+    double remaining = 0.0, next = this_round;
+    for (int k = 0; k < levels_left; ++k) remaining += (next *= growth);
+    split_so_far += this_round;
+    last_round = this_round;
+    if (progress && split_so_far > 0.0) progress(std::min(0.99, split_so_far / (split_so_far + remaining)));
+  };
   for (;;) {
     wanted.clear();
     for (auto& w : local_wanted) {
@@ -119,6 +159,7 @@ BmtGrid build_bmt(const Box3& box, const BmtParams& params, const BmtCriterion& 
     // Split the wanted diamonds, parents first, in sorted order (deterministic).
     added.clear();
     for (const uint64_t key : wanted) grid.split(bmt::unpack(key), &added);
+    estimate_progress(static_cast<double>(added.size()));
 
     // The new leaves: children of the tets of every diamond split in this round, evaluated.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, added.size(), 64),
@@ -166,7 +207,6 @@ BmtGrid build_bmt(const Box3& box, const BmtParams& params, const BmtCriterion& 
                       },
                       tbb::simple_partitioner());  // fixed ranges: the same calls every run
   }
-  return grid;
 }
 
 }  // namespace tetpress

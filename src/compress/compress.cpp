@@ -139,7 +139,8 @@ class Compression {
  public:
   Compression(const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level,
               const std::vector<int32_t>* levels, const BoundaryQueryFn& boundary, const CompressParams& params);
-  CompressResult run(const std::function<void(int, int, int)>& progress);
+  CompressResult run(const std::function<void(int, int, int, int)>& progress);
+  int steps_left() const;  // the estimate of compress_to_boundary's progress
 
  private:
   const Vec3& corner(const std::vector<Vec3>& pos, std::size_t t, int k) const {
@@ -642,7 +643,22 @@ CompressStepStats Compression::step_stats() const {
   return stats;
 }
 
-CompressResult Compression::run(const std::function<void(int, int, int)>& progress) {
+// For the progress only (not part of the result): see compress_to_boundary.
+int Compression::steps_left() const {
+  const std::size_t nm = ms_.vertex.size();
+  const double per_step = params_.speed * params_.dt;
+  double most = 0.0;
+  for (std::size_t m = 0; m < nm; ++m) {
+    const auto i = static_cast<std::size_t>(ms_.vertex[m]);
+    if (arrived_[i] || ms_.halt_count[m] >= params_.halt_patience) continue;
+    const double steps = ms_.halt_count[m] > 0 ? static_cast<double>(params_.halt_patience - ms_.halt_count[m])
+                                               : std::max(0.0, ms_.abs_dist[m] - ms_.travel[m]) / (per_step * ell_[i]);
+    most = std::max(most, std::max(1.0, steps));
+  }
+  return static_cast<int>(std::min(most, static_cast<double>(params_.max_steps)));
+}
+
+CompressResult Compression::run(const std::function<void(int, int, int, int)>& progress) {
   const std::size_t nm = ms_.vertex.size();
   std::vector<CompressStepStats> history;
   std::vector<int> arrived_after;  // per step
@@ -666,7 +682,7 @@ CompressResult Compression::run(const std::function<void(int, int, int)>& progre
       stats.min_height_ratio = parallel_min(nt_, [&](std::size_t t) { return height_ratio(x_, t); });
       history.push_back(stats);
     }
-    if (progress) progress(step, arrived, static_cast<int>(nm));
+    if (progress) progress(step, arrived, static_cast<int>(nm), std::min(steps_left(), params_.max_steps - step));
     arrived_after.push_back(arrived);
     const auto window = static_cast<std::size_t>(params_.stall_steps);
     stalled = window > 0 && arrived_after.size() > window &&
@@ -716,7 +732,7 @@ CompressResult Compression::summary(int steps, double min_ratio) {
 
 CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level,
                                     const BoundaryQueryFn& boundary, const CompressParams& params,
-                                    const std::function<void(int, int, int)>& progress) {
+                                    const std::function<void(int, int, int, int)>& progress) {
   check_params(params);
   const std::vector<int32_t>* levels = find_levels(mesh);
   check_input(mesh, marked, max_level, boundary, levels);

@@ -230,6 +230,10 @@ DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams
   for (const auto& entry : grid.int_cell_data) data_names.push_back(entry.first);
   const auto region_names = grid.region_names;
   WorkMesh mesh = make_work_mesh(std::move(grid), phi, params);
+  const auto report_progress = [&](double fraction) {
+    if (params.progress) params.progress(fraction);
+  };
+  report_progress(0.5);
   if (mesh.cell_data.size() > data_names.size()) data_names.emplace_back("level");
 
   DMeshStats stats;
@@ -248,6 +252,7 @@ DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams
                           std::to_string(ev.counts.collapsing_edges) + " collapsing edges");
     }
     stats.passes = pass + 1;
+    report_progress(1.0 - 0.5 * std::pow(0.5, pass + 1));
     const std::vector<uint64_t> edges = pass == 0 ? first_pass_edges(mesh, ev) : std::vector<uint64_t>{};
     if (!edges.empty()) {
       std::vector<uint8_t> force(edges.size(), 0);

@@ -607,6 +607,7 @@ int Schedule::run() {
       flip_step(round);
     }
     close_round(round);
+    if (params_.progress) params_.progress(0.9 * (rounds + 1) / std::max(1, params_.max_rounds));
     if (round.placed + round.smoothing_moves + round.flips == 0) break;
     // Stop when neither the worst quality nor the worklist has improved for a while.
     const bool better = round.min_quality > best_min + params_.stall_quality_deg || round.worklist < best_worklist;

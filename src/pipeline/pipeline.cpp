@@ -301,14 +301,32 @@ class PipelineRun {
   PipelineRun(const BoundaryModel& model, const MeshOptions& options, const ProgressFn& progress)
       : model_(model), options_(options), progress_(progress), stats_(result_.stats) {}
 
+  // The resolution of options_ alone.
   PipelineResult run() {
-    distances();
+    distances({PipelineResolution{options_.max_level, options_.edge_length}});
+    return run_level(levels_.front());
+  }
+
+  // Several resolutions, coarse to fine, from one distance structure (and, without a sizing,
+  // one grid hierarchy refined further for each).
+  void run_levels(const std::vector<PipelineResolution>& resolutions, const std::function<void(PipelineResult&&)>& on_result) {
+    distances(resolutions);
+    for (std::size_t i = 0; i < levels_.size(); ++i) {
+      if (i > 0) result_ = PipelineResult{};
+      on_result(run_level(levels_[i]));
+    }
+  }
+
+ private:
+  // The stages from the grid on at one global level (the passes of a tolerance included).
+  PipelineResult run_level(int global_level) {
+    level_setup(global_level);
     for (int pass = 1;; ++pass) {
       grid();
       if (options_.stop_after == PipelineStage::grid) {
         const StageClock clock(stats_, "label");
         label_grid_tets(result_.mesh, *distance_);
-        report(progress_, "grid", 1.0);
+        report(progress_, stage_name("grid"), 1.0);
         return std::move(result_);
       }
       if (pass == 1) hull_distances();
@@ -318,7 +336,7 @@ class PipelineRun {
       result_.marked = dmesh.marked;
       if (options_.stop_after == PipelineStage::dmesh) {
         finish_labels();
-        report(progress_, "dmesh", 1.0);
+        report(progress_, stage_name("dmesh"), 1.0);
         return std::move(result_);
       }
       compress();
@@ -330,21 +348,54 @@ class PipelineRun {
     return std::move(result_);
   }
 
- private:
-  // Distances to the model, the grid's levels and, for thin parts, the medial radii.
-  void distances() {
+  // The progress name of a stage: with several levels, the level after it.
+  std::string stage_name(const char* stage) const {
+    return levels_.size() > 1 ? fmt::format("{} l{}", stage, stats_.global_level) : std::string(stage);
+  }
+
+  // Distances to the model and the global levels of the resolutions, coarse to fine
+  // (InvalidInput when two give the same level).
+  void distances(const std::vector<PipelineResolution>& resolutions) {
     box_ = bounding_box(model_);
     if (box_.empty()) throw InvalidInput(fmt::format("{}: the model has no vertices", model_.source));
+    if (resolutions.empty()) throw InvalidInput("no resolution to mesh at");
+    grid_params_.coarse_cell = options_.coarse_cell;
+    stats_.coarse_cell = bmt_coarse_cell(box_, grid_params_);
+    for (const PipelineResolution& resolution : resolutions) {
+      MeshOptions asked = options_;
+      asked.max_level = resolution.max_level;
+      asked.edge_length = resolution.edge_length;
+      levels_.push_back(choose_level(box_, asked, stats_.coarse_cell));
+    }
+    std::sort(levels_.begin(), levels_.end());
+    const auto same = std::adjacent_find(levels_.begin(), levels_.end());
+    if (same != levels_.end())
+      throw InvalidInput(fmt::format("two of the resolutions asked for give the same level {}", *same));
     report(progress_, "distance", 0.0);
     {
       const StageClock clock(stats_, "distance");
       distance_.emplace(model_);
     }
+    report(progress_, "distance", 1.0);
+    // The lattice holds the finest level's deepest tets (the region edges' levels included).
+    int deepest = levels_.back();
+    for (const RegionEdge& r : options_.region_edges)
+      if (r.edge_length > 0.0 && std::isfinite(r.edge_length))
+        deepest = std::max(deepest, bmt_level_for_edge_length(stats_.coarse_cell, r.edge_length));
+    lattice_level_ = deepest + std::max(0, options_.feature_levels);
+  }
+
+  // The grid's levels and, for thin parts, the medial radii, at one global level.
+  void level_setup(int global_level) {
     grid_params_.coarse_cell = options_.coarse_cell;
     grid_params_.min_level = options_.min_level;
+    grid_params_.lattice_level = lattice_level_;
     stats_.coarse_cell = bmt_coarse_cell(box_, grid_params_);
-    const int global_level = choose_level(box_, options_, stats_.coarse_cell);
+    stats_.global_level = global_level;
     stats_.global_edge_length = bmt_mean_edge_length(stats_.coarse_cell, global_level);
+    sizing_.reset();
+    deviation_memo_.clear();
+    deepest_region_level_ = 0;
     const double largest_finest_edge = sizing(global_level);
     grid_params_.max_level = std::max(global_level, deepest_region_level_);
     if (grid_params_.min_level > grid_params_.max_level) grid_params_.min_level = grid_params_.max_level;
@@ -352,7 +403,9 @@ class PipelineRun {
     stats_.finest_edge_length = bmt_mean_edge_length(stats_.coarse_cell, stats_.max_level);
     spdlog::info("grid: level {} (finest mean edge {:.4g}, coarse cell {:.4g})", stats_.max_level,
                  stats_.finest_edge_length, stats_.coarse_cell);
-    // Thin parts: the inner medial radius at each boundary vertex bounds the edge length there.
+    // Thin parts: the inner medial radius at each boundary vertex bounds the edge length there
+    // (per level: the search starts at twice the largest finest edge, and where it starts
+    // changes the radii found a little).
     if (options_.feature_levels > 0) {
       const StageClock clock(stats_, "feature size");
       FeatureSizeParams feature_params;
@@ -364,6 +417,7 @@ class PipelineRun {
     }
     stats_.feature_max_level = stats_.max_level + std::max(0, options_.feature_levels);
     grid_params_.max_level = stats_.feature_max_level;
+    if (grid_params_.lattice_level < grid_params_.max_level) grid_params_.lattice_level = grid_params_.max_level;
   }
 
   // The sizing (MeshOptions::sizing.tolerance, region_edges) when asked for: each triangle's finest
@@ -421,12 +475,12 @@ class PipelineRun {
 
   // The BMT grid refined near the boundary, as result_.mesh.
   void grid() {
-    report(progress_, "grid", 0.0);
+    report(progress_, stage_name("grid"), 0.0);
     const double finest_edge = stats_.finest_edge_length;
     FreshDecisions fresh_decisions;
     {
       const StageClock clock(stats_, "grid");
-      const BmtGrid grid = build_bmt(box_, grid_params_, [&](const Vec3& centroid, double radius) {
+      const BmtCriterion criterion = [&](const Vec3& centroid, double radius) {
         if (!distance_->any_within(centroid, radius)) return false;
         // The paper's criterion down to the finest level (per triangle with a sizing, and
         // there only where the input is not flat enough for the tolerance).
@@ -442,9 +496,20 @@ class PipelineRun {
         double half_thickness = medial_radius_[static_cast<std::size_t>(nearest[0])];
         for (const int32_t v : nearest) half_thickness = std::min(half_thickness, medial_radius_[static_cast<std::size_t>(v)]);
         return radius > half_thickness;
-      });
+      };
+      // Without a sizing the criterion at a finer level asks for at least what it asked at a
+      // coarser one: the grid of the level before is refined further (the same grid as a
+      // build from scratch). A sizing's passes and required edges differ per level.
+      const BmtProgressFn grid_progress = [&](double fraction) { report(progress_, stage_name("grid"), 0.9 * fraction); };
+      if (grid_ && !sizing_) {
+        refine_bmt(*grid_, grid_params_, criterion, grid_progress);
+      } else {
+        grid_.emplace(build_bmt(box_, grid_params_, criterion, grid_progress));
+      }
+      const BmtGrid& grid = *grid_;
       stats_.grid_split_diamonds = static_cast<int64_t>(grid.split_count());
       result_.mesh = extract_bmt_mesh(grid);
+      if (levels_.size() <= 1) grid_.reset();  // one level: done with the hierarchy
       if (stats_.tolerance > 0.0 && options_.tolerance_passes > 1) {
         for (auto& list : fresh_decisions) deviation_memo_.insert(deviation_memo_.end(), list.begin(), list.end());
         tbb::parallel_sort(deviation_memo_.begin(), deviation_memo_.end(),
@@ -453,16 +518,22 @@ class PipelineRun {
     }
     stats_.grid_tets = static_cast<int64_t>(result_.mesh.tets.size());
     stats_.grid_vertices = static_cast<int64_t>(result_.mesh.vertices.size());
+    report(progress_, stage_name("grid"), 1.0);
     spdlog::info("grid: {} tets, {} vertices", stats_.grid_tets, stats_.grid_vertices);
   }
 
   // The model M = the union of all regions: its boundary is every triangle with the exterior
   // on one side. Signed distances to it drive the d-mesh and the compression.
   void hull_distances() {
-    hull_ = outer_boundary(model_);
-    const StageClock clock(stats_, "hull distance");
-    hull_distance_.emplace(hull_);
-    if (options_.winding_solid) winding_solid();
+    if (!hull_distance_) {
+      hull_ = outer_boundary(model_);
+      const StageClock clock(stats_, "hull distance");
+      hull_distance_.emplace(hull_);
+    }
+    if (options_.winding_solid) {
+      const StageClock clock(stats_, "hull distance");
+      winding_solid();
+    }
   }
 
   // The solid of an open or self-intersecting model (MeshOptions::winding_solid).
@@ -470,6 +541,7 @@ class PipelineRun {
     WindingSolidParams params;
     params.sheet_half_thickness = options_.sheet_half_thickness_edges * stats_.finest_edge_length;
     params.gradient_step = 0.25 * stats_.finest_edge_length;
+    solid_.reset();
     solid_.emplace(hull_, params);
     const WindingSolidStats s = solid_->stats();
     stats_.solid_internal_triangles = s.internal;
@@ -490,12 +562,13 @@ class PipelineRun {
 
   DMesh build_dmesh_stage() {
     const auto signed_distance = [&](const Vec3& p) { return hull_signed_distance(p); };
-    report(progress_, "dmesh", 0.0);
+    report(progress_, stage_name("dmesh"), 0.0);
     DMesh dmesh;
     {
       const StageClock clock(stats_, "dmesh");
       DMeshParams params = options_.dmesh;
       params.grid_is_box = true;  // a BMT grid over its box
+      params.progress = [&](double fraction) { report(progress_, stage_name("dmesh"), 0.95 * fraction); };
       if (solid_) params.landing = [&](const Vec3& p) { return solid_->target(p).closest; };
       dmesh = build_dmesh(std::move(result_.mesh), signed_distance, params);  // the grid is done with
     }
@@ -503,6 +576,7 @@ class PipelineRun {
       throw MeshingFailed(fmt::format("no grid vertex is enveloped by the model at level {}: refine (-l or -e)",
                                       stats_.max_level));
     stats_.dmesh = dmesh.stats;
+    report(progress_, stage_name("dmesh"), 1.0);
     spdlog::info("dmesh: {} tets, {} enveloped and {} marked vertices, {} passes", dmesh.stats.tets,
                  dmesh.stats.enveloped, dmesh.stats.marked, dmesh.stats.passes);
     return dmesh;
@@ -513,6 +587,7 @@ class PipelineRun {
     const std::vector<int32_t> regions = region_ids(model_);
     stats_.multi_region = regions.size() > 1;
     if (!stats_.multi_region) return;
+    report(progress_, stage_name("regions"), 0.0);
     const StageClock clock(stats_, "regions");
     std::vector<std::unique_ptr<BoundaryDistance>> region_distance;
     if (regions.front() < 0 || regions.back() > 63)
@@ -532,6 +607,7 @@ class PipelineRun {
       return region_distance[slot]->nearest(p).distance;
     };
     RegionLabels labels = label_regions(dmesh, sample, to_region, options_.dmesh);
+    report(progress_, stage_name("regions"), 1.0);
     stats_.labels = labels.stats;
     targets_.emplace(model_, *distance_, labels.vertex_labels);
     for (std::size_t v = 0; v < dmesh.marked.size(); ++v) {
@@ -552,7 +628,7 @@ class PipelineRun {
 
   // The mass-spring compression of result_.mesh onto the boundary.
   void compress() {
-    report(progress_, "compress", 0.0);
+    report(progress_, stage_name("compress"), 0.0);
     {
       const StageClock clock(stats_, "compress");
       BoundaryQueryFn boundary = [&](int32_t, const Vec3& p) {
@@ -564,8 +640,9 @@ class PipelineRun {
         return BoundaryTarget{nearest.closest, nearest.region != 0 ? -nearest.distance : nearest.distance};
       };
       if (targets_) boundary = [&](int32_t v, const Vec3& p) { return (*targets_)(v, p); };
-      const auto compress_progress = [&](int, int arrived, int total) {
-        report(progress_, "compress", total > 0 ? static_cast<double>(arrived) / total : 1.0);
+      // The steps cost about the same: the fraction is the steps done over those done and left.
+      const auto compress_progress = [&](int step, int, int, int steps_left) {
+        report(progress_, stage_name("compress"), static_cast<double>(step) / (step + steps_left));
       };
       // d-mesh bisections may take a tet one level past the grid's finest.
       int deepest = stats_.max_level;
@@ -587,10 +664,10 @@ class PipelineRun {
       stats_.mean_distance_left = compressed.mean_distance_left;
       stats_.min_height_ratio = compressed.min_height_ratio;
     }
+    report(progress_, stage_name("compress"), 1.0);
     spdlog::info("compress: {} steps, {} of {} marked vertices arrived, {} halted (max distance left {:.3g})",
                  stats_.compress_steps, stats_.arrived, stats_.marked, stats_.stuck + stats_.still_moving,
                  stats_.max_distance_left);
-    report(progress_, "compress", 1.0);
   }
 
   // The roles and targets of the improvement stage: marked vertices stay on (or, when halted,
@@ -635,9 +712,10 @@ class PipelineRun {
   // leave the mesh.
   void improve() {
     const StageClock clock(stats_, "improve");
-    report(progress_, "improve", 0.0);
+    report(progress_, stage_name("improve"), 0.0);
     const ImproveConstraints constraints = improve_constraints();
     ImproveParams params = options_.improve;
+    params.progress = [&](double fraction) { report(progress_, stage_name("improve"), fraction); };
     if (stats_.multi_region)
       params.last_pending_floor_deg = std::min(params.last_pending_floor_deg, options_.multi_region_last_pending_floor_deg);
     const std::size_t n = result_.mesh.vertices.size();
@@ -660,12 +738,12 @@ class PipelineRun {
     int64_t removals = 0;
     for (const int64_t count : s.edge_removals) removals += count;
     for (const int64_t count : s.hull_edge_removals) removals += count;
+    report(progress_, stage_name("improve"), 1.0);
     spdlog::info("improve: dihedral {:.2f}..{:.2f} -> {:.2f}..{:.2f} deg, {} tets below target -> {}, {} edge removals, "
                  "{} 2-3 flips, {} smoothing moves, {} contracted, {} of {} halted placed, {} rounds",
                  s.min_dihedral_before_deg, s.max_dihedral_before_deg, s.min_dihedral_after_deg, s.max_dihedral_after_deg,
                  s.worklist_before, s.worklist_after, removals, s.flips_23, s.smoothing_moves, s.edge_contractions,
                  s.pending_placed, s.pending, s.rounds);
-    report(progress_, "improve", 1.0);
   }
 
   // Where the boundary is beyond the tolerance: points there, a radius around them and the
@@ -804,12 +882,15 @@ class PipelineRun {
   }
 
   const BoundaryModel& model_;
-  const MeshOptions& options_;
+  const MeshOptions options_;
   const ProgressFn& progress_;
   PipelineResult result_;
   PipelineStats& stats_;
   Box3 box_;
   BmtParams grid_params_;
+  std::vector<int> levels_;  // the global levels asked for, coarse to fine
+  int lattice_level_ = 0;    // the deepest level the grid's lattice must hold
+  std::optional<BmtGrid> grid_;  // the hierarchy, kept between levels
   std::vector<double> medial_radius_;
   std::optional<BoundarySizing> sizing_;  // MeshOptions::sizing.tolerance or region_edges
   std::vector<DeviationDecision> deviation_memo_;  // sorted by key (flat_enough_memo)
@@ -825,6 +906,12 @@ class PipelineRun {
 
 PipelineResult run_pipeline(const BoundaryModel& model, const MeshOptions& options, const ProgressFn& progress) {
   return PipelineRun(model, options, progress).run();
+}
+
+void run_pipeline_levels(const BoundaryModel& model, const MeshOptions& options,
+                         const std::vector<PipelineResolution>& resolutions,
+                         const std::function<void(PipelineResult&&)>& on_result, const ProgressFn& progress) {
+  PipelineRun(model, options, progress).run_levels(resolutions, on_result);
 }
 
 }  // namespace tetpress

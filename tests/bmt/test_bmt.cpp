@@ -353,6 +353,36 @@ TEST(Bmt, SphereAdaptive) {
   }
 }
 
+// Several resolutions from one hierarchy: a grid built at level 8 on the lattice of level 11,
+// then refined to 11, is the grid built at 11 (same split set, same mesh); the coarse grid on
+// the finer lattice gives the mesh of a plain level-8 build (the same positions).
+TEST(Bmt, RefiningACoarseGridGivesTheFinerBuild) {
+  const auto criterion = sphere_criterion(Vec3{0.45, 0.5, 0.55}, 0.3);
+  const BmtParams coarse{0.0, 8, 1, 11};
+  BmtGrid grid = build_bmt(unit_box(), coarse, criterion);
+  const TetMesh plain_coarse = extract_bmt_mesh(build_bmt(unit_box(), BmtParams{0.0, 8, 1}, criterion));
+  const TetMesh coarse_mesh = extract_bmt_mesh(grid);
+  EXPECT_EQ(coarse_mesh.vertices, plain_coarse.vertices);
+  EXPECT_EQ(coarse_mesh.tets, plain_coarse.tets);
+  std::vector<double> fractions;
+  refine_bmt(grid, BmtParams{0.0, 11, 1}, criterion, [&](double f) { fractions.push_back(f); });
+  const BmtGrid fine = build_bmt(unit_box(), BmtParams{0.0, 11, 1}, criterion);
+  EXPECT_EQ(grid.split_diamonds(), fine.split_diamonds());
+  const TetMesh refined = extract_bmt_mesh(grid);
+  const TetMesh built = extract_bmt_mesh(fine);
+  EXPECT_EQ(refined.vertices, built.vertices);
+  EXPECT_EQ(refined.tets, built.tets);
+  EXPECT_GT(refined.tets.size(), 2 * coarse_mesh.tets.size());
+  ASSERT_FALSE(fractions.empty());
+  for (const double f : fractions) {
+    EXPECT_GT(f, 0.0);
+    EXPECT_LT(f, 1.0);
+  }
+  // Deeper than the lattice holds: refused.
+  BmtGrid shallow = build_bmt(unit_box(), BmtParams{0.0, 6, 0}, criterion);
+  EXPECT_THROW(refine_bmt(shallow, BmtParams{0.0, 11, 0}, criterion), InvalidInput);
+}
+
 TEST(Bmt, SameResultForOneAndTwoThreads) {
   const BmtParams params{0.0, 10, 0};
   const auto criterion = sphere_criterion(Vec3{0.3, 0.6, 0.5}, 0.35);

@@ -189,12 +189,20 @@ TEST(CompressRun, MarkedVertexHeadingIntoItsFaceIsHaltedAtTheFloor) {
 TEST(CompressRun, MarkedVertexCrossingAPlaneIsPlacedOnItAndFixed) {
   const TetMesh mesh = one_tet();
   const auto target = plane_below(0.55);
-  int calls = 0, last_total = 0;
-  const auto r = compress_to_boundary(mesh, {0, 0, 0, 1}, 3, compress_test::per_vertex(target), {}, [&](int, int, int total) {
-    ++calls;
-    last_total = total;
-  });
+  int calls = 0, last_total = 0, first_left = -1, last_left = -1;
+  const auto r = compress_to_boundary(mesh, {0, 0, 0, 1}, 3, compress_test::per_vertex(target), {},
+                                      [&](int, int, int total, int steps_left) {
+                                        ++calls;
+                                        last_total = total;
+                                        if (first_left < 0) first_left = steps_left;
+                                        last_left = steps_left;
+                                      });
   EXPECT_EQ(last_total, 1);
+  // The progress estimate: steps still to come while the vertex travels, none once it arrived.
+  if (r.steps > 1) {
+    EXPECT_GE(first_left, 1);
+  }
+  EXPECT_EQ(last_left, 0);
   ASSERT_EQ(r.arrived_count, 1);
   EXPECT_EQ(r.arrived[3], 1);
   EXPECT_EQ(r.positions[3].z, 0.55);  // exactly the query's closest point
@@ -231,7 +239,7 @@ TEST(CompressRun, StallEndsARunWhoseLastVertexNoLongerArrives) {
   params.stall_steps = 20;  // no arrival in 20 steps: stop
   int last_step = 0, last_arrival_step = 0, arrived_before = 0;
   const auto stalled = compress_to_boundary(two, {0, 0, 0, 1, 1}, 3, targets, params,
-                                            [&](int step, int arrived, int) {
+                                            [&](int step, int arrived, int, int) {
                                               if (arrived > arrived_before) last_arrival_step = step;
                                               arrived_before = arrived;
                                               last_step = step;
