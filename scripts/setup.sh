@@ -10,6 +10,8 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev tetgen    # bench only: CGAL's AABB tree and TetGen for comparison
   python3-numpy python3-scipy python3-meshio    # ../shared/tools/tetquality and read-back tests
   gmsh python3-gmsh                             # read-back tests of the writers
+  pybind11-dev python3-pybind11 python3-pytest  # the Python module and its tests
+  libcairo2-dev                                 # --picture (PNG and SVG)
 )
 
 missing=()
