@@ -13,6 +13,12 @@ option(TETPRESS_BUILD_TESTS "Build the GoogleTest runners" ON)
 option(TETPRESS_BUILD_BENCH "Build the benchmarks (needs Google Benchmark; CGAL optional)" ON)
 option(TETPRESS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(TETPRESS_WERROR "Treat warnings as errors" ON)
+option(TETPRESS_BUILD_PYTHON "Build the Python module (pybind11, numpy) into <build>/python" ON)
+if(TETPRESS_SANITIZE)
+  set(TETPRESS_BUILD_PYTHON OFF)  # an instrumented extension would need the ASan runtime preloaded
+endif()
+# The stage libraries are linked into the Python extension (a shared object) as well.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(TETPRESS_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "The shared test models (../shared/data)")
 
@@ -50,9 +56,14 @@ add_subdirectory(src)
 add_library(tetpress_lib INTERFACE)
 target_link_libraries(tetpress_lib INTERFACE tetpress_core tetpress_io tetpress_model
                                              tetpress_distance tetpress_bmt tetpress_writers
-                                             tetpress_dmesh tetpress_compress tetpress_improve tetpress_pipeline)
+                                             tetpress_dmesh tetpress_compress tetpress_improve tetpress_pipeline
+                                             tetpress_job tetpress_picture)
 
 add_subdirectory(apps/tetpress)
+install(TARGETS tetpress RUNTIME DESTINATION bin)
+if(TETPRESS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(TETPRESS_BUILD_TESTS)
   enable_testing()

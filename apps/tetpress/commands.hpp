@@ -8,6 +8,8 @@
 
 namespace tetpress::app {
 
+class ProgressDisplay;
+
 struct InfoOptions {
   std::vector<std::filesystem::path> inputs;
 };
@@ -16,8 +18,10 @@ struct MeshCommandOptions {
   std::vector<std::filesystem::path> inputs;
   std::filesystem::path output;
   std::filesystem::path report;      // empty: no JSON report
-  int max_level = -1;
-  std::string edge_length;           // "0.01" (model units) or "1%" (of the bbox diagonal)
+  std::filesystem::path picture;     // empty: no picture (.png or .svg)
+  std::string cut;                   // "x", "y", "z" or "z=0.25" (empty: the axis that shows most)
+  std::vector<int> max_levels;           // -l 12 or -l 12,14,16 (one mesh per level)
+  std::vector<std::string> edge_lengths;  // "0.01" (model units) or "1%" (of the bbox diagonal), or a list
   int min_level = 0;
   std::string tolerance;                  // "0.005" or "0.5%": the fidelity budget (empty: none)
   std::vector<std::string> region_edges;  // "REGION=LENGTH", REGION an id or a name
@@ -30,7 +34,7 @@ struct MeshCommandOptions {
   bool allow_self_intersections = false;
   bool finish = true;
   bool quiet = false;
-  bool show_progress = false;        // stderr is a terminal and not --quiet
+  ProgressDisplay* progress = nullptr;  // stderr is a terminal and not --quiet: the display
 };
 
 // Prints the model facts as JSON on stdout.

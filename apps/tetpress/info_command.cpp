@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "model_json.hpp"
+#include "tetpress/model_json.hpp"
 #include "tetpress/distance.hpp"
 #include "tetpress/io.hpp"
 #include "tetpress/model_check.hpp"

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "progress_display.hpp"
 #include "tetpress/errors.hpp"
 
 namespace {
@@ -36,9 +37,15 @@ int main(int argc, char** argv) {
   app.add_option("INPUT", mesh.inputs,
                  "Boundary model: one or more closed surfaces (.obj .off .stl .ply), or one .msh or .json");
   app.add_option("-o,--output", mesh.output, "Output mesh: .msh | .mesh | .vtu | .node (by extension)");
-  app.add_option("-l,--max-level", mesh.max_level, "Finest bisection level")->check(CLI::Range(0, 60));
-  app.add_option("-e,--edge-length", mesh.edge_length,
-                 "Finest edge length: absolute, or a percentage of the bbox diagonal (\"1%\"); default 1%");
+  app.add_option("-l,--max-level", mesh.max_levels,
+                 "Finest bisection level; several (12,14,16) write OUT once per level as OUT.l12.msh, ... from one "
+                 "hierarchy")
+      ->check(CLI::Range(0, 60))
+      ->delimiter(',');
+  app.add_option("-e,--edge-length", mesh.edge_lengths,
+                 "Finest edge length: absolute, or a percentage of the bbox diagonal (\"1%\"); default 1%; several "
+                 "(2%,1%,0.5%) write one mesh per level as for -l")
+      ->delimiter(',');
   app.add_option("--min-level", mesh.min_level, "Refine every tet at least this far")->check(CLI::Range(0, 60));
   app.add_option("--tolerance", mesh.tolerance,
                  "Fidelity budget H (absolute or \"0.5%\" of the diagonal): near the boundary, refine past the "
@@ -53,6 +60,12 @@ int main(int argc, char** argv) {
                  "Extra bisection levels allowed where the model is thinner than the finest edge (0: off)")
       ->check(CLI::Range(0, 12));
   app.add_option("--report", mesh.report, "Write the JSON report to this file");
+  app.add_option("--picture", mesh.picture,
+                 "Draw the mesh to this .png or .svg: a cut view coloured by region (or by min dihedral for one "
+                 "region), the min-dihedral histogram per region, a title with the figures");
+  app.add_option("--cut", mesh.cut,
+                 "The picture's cut plane: x, y or z, through the centre, or at a coordinate (z=0.25); default: the "
+                 "axis whose centre plane cuts the most");
   app.add_option("--stop-after", mesh.stop_after, "Write the mesh of this stage and stop: grid | dmesh | compress")
       ->check(CLI::IsMember({"grid", "dmesh", "compress", "finish"}));
   app.add_option("--msh-version", mesh.msh_version, "MSH version for .msh output: 4.1 or 2.2")
@@ -84,7 +97,13 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  auto logger = spdlog::stderr_color_mt("tetpress");
+  // On a terminal (and not --quiet) a progress display, the log lines above it; elsewhere
+  // plain lines on stderr (no control characters).
+  const bool show_progress = !quiet && !info_command->parsed() && ::isatty(STDERR_FILENO) == 1;
+  std::unique_ptr<tetpress::app::ProgressDisplay> display;
+  if (show_progress) display = std::make_unique<tetpress::app::ProgressDisplay>(stderr);
+  auto logger = display ? std::make_shared<spdlog::logger>("tetpress", display->log_sink())
+                        : spdlog::stderr_color_mt("tetpress");
   logger->set_pattern("tetpress: %l: %v");
   logger->set_level(quiet ? spdlog::level::err : (verbose ? spdlog::level::debug : spdlog::level::info));
   spdlog::set_default_logger(logger);
@@ -94,15 +113,18 @@ int main(int argc, char** argv) {
   try {
     if (info_command->parsed()) return tetpress::app::run_info(info);
     mesh.quiet = quiet;
-    mesh.show_progress = !quiet && ::isatty(STDERR_FILENO) == 1;
+    mesh.progress = display.get();
     return tetpress::app::run_mesh(mesh);
   } catch (const tetpress::InvalidInput& e) {
+    if (display) display->finish();
     report_error(e.what());
     return 2;
   } catch (const tetpress::IoError& e) {
+    if (display) display->finish();
     report_error(e.what());
     return 2;
   } catch (const std::exception& e) {
+    if (display) display->finish();
     report_error(std::string("internal failure: ") + e.what());
     return 1;
   }

@@ -39,3 +39,12 @@ target_compile_definitions(test_mesh_sizing PRIVATE TETPRESS_DATA_DIR="${TETPRES
   TETPRESS_TETQUALITY="${PROJECT_SOURCE_DIR}/../shared/tools/tetquality")
 add_dependencies(test_mesh_sizing tetpress)
 gtest_discover_tests(test_mesh_sizing PROPERTIES LABELS regression TIMEOUT 900)
+
+# Several resolutions in one run, pictures and the progress display.
+add_executable(test_mesh_levels test_mesh_levels.cpp)
+target_include_directories(test_mesh_levels PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(test_mesh_levels PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main tetpress_flags)
+target_compile_definitions(test_mesh_levels PRIVATE TETPRESS_DATA_DIR="${TETPRESS_DATA_DIR}"
+  TETPRESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TETPRESS_BINARY="$<TARGET_FILE:tetpress>")
+add_dependencies(test_mesh_levels tetpress)
+gtest_discover_tests(test_mesh_levels PROPERTIES LABELS regression TIMEOUT 600)

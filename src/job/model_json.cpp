@@ -1,7 +1,7 @@
 // Builds the JSON object of model facts: regions, patches, region pairs, closedness, defects.
-#include "model_json.hpp"
+#include "tetpress/model_json.hpp"
 
-namespace tetpress::app {
+namespace tetpress {
 
 nlohmann::json model_facts_json(const BoundaryModel& model, const ModelCheck& check) {
   using nlohmann::json;
@@ -53,4 +53,4 @@ nlohmann::json model_facts_json(const BoundaryModel& model, const ModelCheck& ch
           {"warnings", check.warnings}};
 }
 
-}  // namespace tetpress::app
+}  // namespace tetpress
