@@ -143,9 +143,10 @@ struct PipelineResolution {
 };
 
 // The stages at several resolutions (options.max_level / edge_length are not used), coarse
-// to fine: the distance structures and the thin-part sizes are built once and, without a
-// sizing (tolerance, region edges), the grid hierarchy of each level is the previous one
-// refined further. on_result gets each level's result as soon as it is done; it is the
+// to fine: the distance structures are built once and, without a sizing (tolerance, region
+// edges) and without thin parts (feature_levels 0), the grid hierarchy of each level is the
+// previous one refined further (else each level builds its own: the criterion is then not
+// monotone in the level, see grid()); the thin-part sizes are found per level. on_result gets each level's result as soon as it is done; it is the
 // result run_pipeline gives for that resolution alone, byte for byte. The stage times of the
 // shared structures are in the first level's stats. Throws as run_pipeline, and InvalidInput
 // when two resolutions give the same level.

@@ -497,11 +497,13 @@ class PipelineRun {
         for (const int32_t v : nearest) half_thickness = std::min(half_thickness, medial_radius_[static_cast<std::size_t>(v)]);
         return radius > half_thickness;
       };
-      // Without a sizing the criterion at a finer level asks for at least what it asked at a
-      // coarser one: the grid of the level before is refined further (the same grid as a
-      // build from scratch). A sizing's passes and required edges differ per level.
+      // Without a sizing and without thin parts the criterion at a finer level asks for at
+      // least what it asked at a coarser one: the grid of the level before is refined further
+      // (the same grid as a build from scratch). A sizing's passes and required edges differ
+      // per level, and so do the medial radii a little (their search starts at the level's
+      // edge): spot -l 8,10 refined from level 8 was not the grid of -l 10 alone.
       const BmtProgressFn grid_progress = [&](double fraction) { report(progress_, stage_name("grid"), 0.9 * fraction); };
-      if (grid_ && !sizing_) {
+      if (grid_ && !sizing_ && medial_radius_.empty()) {
         refine_bmt(*grid_, grid_params_, criterion, grid_progress);
       } else {
         grid_.emplace(build_bmt(box_, grid_params_, criterion, grid_progress));
@@ -509,7 +511,8 @@ class PipelineRun {
       const BmtGrid& grid = *grid_;
       stats_.grid_split_diamonds = static_cast<int64_t>(grid.split_count());
       result_.mesh = extract_bmt_mesh(grid);
-      if (levels_.size() <= 1) grid_.reset();  // one level: done with the hierarchy
+      // Done with the hierarchy unless the next level refines it.
+      if (levels_.size() <= 1 || sizing_ || !medial_radius_.empty()) grid_.reset();
       if (stats_.tolerance > 0.0 && options_.tolerance_passes > 1) {
         for (auto& list : fresh_decisions) deviation_memo_.insert(deviation_memo_.end(), list.begin(), list.end());
         tbb::parallel_sort(deviation_memo_.begin(), deviation_memo_.end(),

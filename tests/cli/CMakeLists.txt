@@ -38,7 +38,8 @@ target_compile_definitions(test_mesh_sizing PRIVATE TETPRESS_DATA_DIR="${TETPRES
   TETPRESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TETPRESS_BINARY="$<TARGET_FILE:tetpress>"
   TETPRESS_TETQUALITY="${PROJECT_SOURCE_DIR}/../shared/tools/tetquality")
 add_dependencies(test_mesh_sizing tetpress)
-gtest_discover_tests(test_mesh_sizing PROPERTIES LABELS regression TIMEOUT 900)
+gtest_discover_tests(test_mesh_sizing TEST_FILTER "-*Slow" PROPERTIES LABELS regression TIMEOUT 900)
+gtest_discover_tests(test_mesh_sizing TEST_FILTER "*Slow" TEST_SUFFIX ".slow" PROPERTIES LABELS slow TIMEOUT 1800)
 
 # Several resolutions in one run, pictures and the progress display.
 add_executable(test_mesh_levels test_mesh_levels.cpp)

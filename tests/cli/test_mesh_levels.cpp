@@ -47,6 +47,26 @@ TEST(MeshLevels, EachLevelIsTheMeshOfASeparateRun) {
   EXPECT_TRUE(report.contains("input"));
 }
 
+// Without thin-part refinement the grid of each level is the previous level's refined further
+// (refine_bmt): still the grid of a separate run. (Levels 8 and 10: spot's medial radii made
+// the criterion non-monotone there, which is why thin parts build each level's own grid.)
+TEST(MeshLevels, RefinedGridsAreTheGridsOfSeparateRuns) {
+  const ScratchDir dir("levels-grid");
+  for (const char* stage : {"grid", "finish"}) {
+    const ProcessResult several = run_tetpress({spot, "-o", dir.file("g.msh").string(), "-l", "8,10,12",
+                                                "--feature-levels", "0", "--stop-after", stage, "-q"});
+    ASSERT_EQ(several.exit_status, 0) << several.err;
+    for (const char* level : {"8", "10", "12"}) {
+      ASSERT_EQ(run_tetpress({spot, "-o", dir.file("alone.msh").string(), "-l", level, "--feature-levels", "0",
+                              "--stop-after", stage, "-q"})
+                    .exit_status,
+                0);
+      EXPECT_EQ(slurp(dir.file(std::string("g.l") + level + ".msh")), slurp(dir.file("alone.msh")))
+          << stage << " level " << level;
+    }
+  }
+}
+
 TEST(MeshLevels, EdgeLengthsOfSeveralRegions) {
   const ScratchDir dir("levels-e");
   const std::string input = data_dir + "/multi/boxes_sphere/boxes_sphere.msh";

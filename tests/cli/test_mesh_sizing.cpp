@@ -107,37 +107,45 @@ InterfaceEdges interface_edges(const std::filesystem::path& mesh, int region) {
   return {j["region_interface_mean_edge"].get<double>(), j["other_interface_mean_edge"].get<double>()};
 }
 
-// saltdome with --region-edge salt=SALT -e GLOBAL against plain -e GLOBAL: the salt's interface
+// MODEL with --region-edge NAME=EDGE -e GLOBAL against plain -e GLOBAL: the region's interface
 // tets against the others' (mean edge), as a ratio that falls to max_ratio_of_ratios of its value.
-void expect_region_edge_refines(const std::string& global, const std::string& salt, double max_ratio_of_ratios) {
+void expect_region_edge_refines(const std::string& model, int region, const std::string& name, const std::string& global,
+                                const std::string& edge, double max_ratio_of_ratios, double volume_tolerance) {
   const ScratchDir dir("region_edge");
-  const std::string input = data_dir + "/multi/saltdome/saltdome.msh";
+  const std::string input = data_dir + "/multi/" + model + "/" + model + ".msh";
   const Judged plain = mesh_and_judge(dir, "plain", input, {"-e", global}, {input});
-  const Judged sized = mesh_and_judge(dir, "sized", input, {"-e", global, "--region-edge", "salt=" + salt}, {input});
+  const Judged sized = mesh_and_judge(dir, "sized", input, {"-e", global, "--region-edge", name + "=" + edge}, {input});
   ASSERT_FALSE(plain.report.is_null());
   ASSERT_FALSE(sized.report.is_null());
-  const InterfaceEdges before = interface_edges(dir.file("plain.msh"), 1);
-  const InterfaceEdges after = interface_edges(dir.file("sized.msh"), 1);
+  const InterfaceEdges before = interface_edges(dir.file("plain.msh"), region);
+  const InterfaceEdges after = interface_edges(dir.file("sized.msh"), region);
   const double ratio_before = before.region / before.other;
   const double ratio_after = after.region / after.other;
   EXPECT_LE(ratio_after, max_ratio_of_ratios * ratio_before);
-  EXPECT_EQ(sized.report["options"]["region_edges"][0]["name"], "salt");
-  EXPECT_EQ(sized.report["options"]["region_edges"][0]["region"], 1);
-  // Every region's volume within 1% of the input's, and the multi-region floors (issue 9).
+  EXPECT_EQ(sized.report["options"]["region_edges"][0]["name"], name);
+  EXPECT_EQ(sized.report["options"]["region_edges"][0]["region"], region);
+  // Every region's volume near the input's, and the multi-region floors (issue 9).
   for (const auto& r : sized.report["quality"]["regions"]) {
-    EXPECT_LE(std::abs(r["volume_error_rel"].get<double>()), 0.01) << r["name"];
+    EXPECT_LE(std::abs(r["volume_error_rel"].get<double>()), volume_tolerance) << r["name"];
     EXPECT_GE(r["min_dihedral_deg"].get<double>(), 20.0) << r["name"];
     EXPECT_LE(r["max_dihedral_deg"].get<double>(), 140.0) << r["name"];
   }
   expect_valid_and_conforming(sized.quality);
-  std::cout << "saltdome -e " << global << " --region-edge salt=" << salt << ": salt / other interface edge "
+  std::cout << model << " -e " << global << " --region-edge " << name << "=" << edge << ": " << name << " / other interface edge "
             << ratio_after << " (without: " << ratio_before << "), " << sized.quality["n_tets"] << " tets (without: "
             << plain.quality["n_tets"] << ")\n";
 }
 
-// The issue's case: salt=0.5% against plain -e 2% (0.4M and 0.9M tets). At -e 3% the salt's
-// interfaces are already finer than 1% (its thin parts), so a smaller case shows little.
-TEST(MeshSizing, RegionEdgeRefinesTheSaltsInterfaces) { expect_region_edge_refines("2%", "0.5%", 0.6); }
+// The issue's case: salt=0.5% against plain -e 2% (0.4M and 0.9M tets; label slow, it takes
+// minutes). At -e 3% the salt's interfaces are already finer than 1% (its thin parts), so a
+// smaller saltdome case shows little; in CI, boxes_sphere's sphere at half the global edge
+// (39K and 55K tets; measured 1.07 -> 0.67).
+TEST(MeshSizing, RegionEdgeRefinesTheSaltsInterfacesSlow) {
+  expect_region_edge_refines("saltdome", 1, "salt", "2%", "0.5%", 0.6, 0.01);
+}
+TEST(MeshSizing, RegionEdgeRefinesTheSpheresInterfaces) {
+  expect_region_edge_refines("boxes_sphere", 3, "sphere", "4%", "2%", 0.75, 0.05);
+}
 
 TEST(MeshSizing, BadValuesAreRefusedInOneLine) {
   const ScratchDir dir("sizing_bad");

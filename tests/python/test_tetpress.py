@@ -90,8 +90,8 @@ def test_region_pairs_give_several_regions():
 
 
 def test_several_levels_are_the_separate_meshes():
-    meshes = tetpress.mesh_file(SPOT, max_level=[11, 9])
-    assert [m.report["options"]["max_level"] for m in meshes] == [9, 11]
+    meshes = tetpress.mesh_file(SPOT, max_level=[10, 8])
+    assert [m.report["options"]["max_level"] for m in meshes] == [8, 10]
     for mesh in meshes:
         alone = tetpress.mesh_file(SPOT, max_level=mesh.report["options"]["max_level"])
         assert np.array_equal(mesh.points, alone.points) and np.array_equal(mesh.tets, alone.tets)
@@ -145,7 +145,7 @@ def test_meshing_releases_the_gil():
     result = {}
 
     def work():
-        result["mesh"] = tetpress.mesh_file(SPOT, max_level=12, threads=1)
+        result["mesh"] = tetpress.mesh_file(SPOT, max_level=11, threads=1)
         done.set()
 
     worker = threading.Thread(target=work)
