@@ -83,7 +83,10 @@ std::string obj_text(const Surface& s) {
   return out.str();
 }
 
-TEST(FuzzDirtyModels, EveryDamagedSpotIsMeshedValid) {
+// One case per seed (12 ctest entries: they run side by side).
+class FuzzDirtyModels : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(FuzzDirtyModels, EveryDamagedSpotIsMeshedValid) {
   const Surface base = read_obj_file(data_dir + "/single/spot.obj");
   ASSERT_GT(base.triangles.size(), 1000u);
   std::array<double, 3> lo = base.points[0], hi = base.points[0];
@@ -94,7 +97,8 @@ TEST(FuzzDirtyModels, EveryDamagedSpotIsMeshedValid) {
     }
   const double diagonal = distance(lo, hi);
   const ScratchDir dir("fuzz_dirty");
-  for (unsigned seed = 1; seed <= 12; ++seed) {
+  {
+    const unsigned seed = GetParam();
     std::string what;
     const Surface s = damage(base, seed, diagonal, what);
     SCOPED_TRACE("seed " + std::to_string(seed) + ": " + what);
@@ -110,6 +114,8 @@ TEST(FuzzDirtyModels, EveryDamagedSpotIsMeshedValid) {
     EXPECT_GT(report["quality"]["min_dihedral_deg"].get<double>(), 15.0);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Seeds, FuzzDirtyModels, ::testing::Range(1u, 13u));
 
 }  // namespace
 }  // namespace tetpress::testing

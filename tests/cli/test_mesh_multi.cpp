@@ -163,9 +163,11 @@ TEST_P(MeshMulti, MeetsTheFloorsOfTheProject) { mesh_and_judge(GetParam()); }
 
 const auto case_name = [](const auto& param) { return param.param.model; };
 
+// saltdome at 1% (level 14, 2.5 minutes) runs with the label slow, in AboutAMillionTets below
+// with the two input forms compared; in CI it runs at level 13 (LevelSweep) and at 2% (forms).
 INSTANTIATE_TEST_SUITE_P(OnePercent, MeshMulti,
                          ::testing::Values(MultiCase{"boxes_sphere", "1%"}, MultiCase{"nested_spheres", "1%"},
-                                           MultiCase{"cgal_complex", "1%"}, MultiCase{"saltdome", "1%"}),
+                                           MultiCase{"cgal_complex", "1%"}),
                          case_name);
 
 // About a million tets each (cgal_complex and saltdome are there at 1% already, repeated
