@@ -2,7 +2,6 @@
 // back (size, colours in the cut view), the cut's kept side, the axis choice, errors, atomicity.
 #include <cairo.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -15,6 +14,7 @@
 #include <string>
 
 #include "picture/drawing.hpp"
+#include "support/run_cli.hpp"
 #include "tetpress/errors.hpp"
 #include "tetpress/picture.hpp"
 
@@ -23,25 +23,8 @@ namespace fs = std::filesystem;
 namespace tetpress {
 namespace {
 
-// A fresh directory per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            (std::string("tetpress_picture_") + info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+// A fresh directory per test, removed afterwards (the CLI tests' ScratchDir).
+using testing::ScratchDir;
 
 // nx x ny x nz unit cubes from the origin, each cut into the 6 Kuhn tets (positively oriented);
 // label 1 where x < split_x, else 2 (split_x <= 0: one region).
@@ -132,7 +115,7 @@ std::string file_text(const fs::path& path) {
 }
 
 TEST(Picture, PngOfTheAskedSizeShowsBothRegions) {
-  TempDir dir;
+  const ScratchDir dir("picture");
   TetMesh mesh = box_grid(4, 4, 4, 2.0);
   mesh.region_names = {{1, "left"}, {2, "right"}};
   PictureOptions options;
@@ -156,7 +139,7 @@ TEST(Picture, PngOfTheAskedSizeShowsBothRegions) {
 }
 
 TEST(Picture, OneRegionIsColouredByMinDihedral) {
-  TempDir dir;
+  const ScratchDir dir("picture");
   const TetMesh mesh = box_grid(3, 3, 3);           // every Kuhn tet has a min dihedral angle of 45 degrees
   const fs::path target = dir.path() / "cube.PNG";  // the extension is case-insensitive
   write_picture(target, mesh, {});
@@ -169,7 +152,7 @@ TEST(Picture, OneRegionIsColouredByMinDihedral) {
 }
 
 TEST(Picture, CutKeepsTheTetsBelowTheCutValue) {
-  TempDir dir;
+  const ScratchDir dir("picture");
   const TetMesh mesh = box_grid(4, 2, 2, 2.0);  // region 1 where x < 2
   PictureOptions options;
   options.width = 800;
@@ -197,7 +180,7 @@ TEST(Picture, CutKeepsTheTetsBelowTheCutValue) {
 }
 
 TEST(Picture, SvgIsWritten) {
-  TempDir dir;
+  const ScratchDir dir("picture");
   TetMesh mesh = box_grid(2, 2, 2, 1.0);
   PictureOptions options;
   options.width = 640;
@@ -228,7 +211,7 @@ TEST(Picture, DefaultAxisHasTheLargestCrossSection) {
 }
 
 TEST(Picture, UnknownExtensionIsInvalidInputNamingTheFile) {
-  TempDir dir;
+  const ScratchDir dir("picture");
   const TetMesh mesh = box_grid(2, 2, 2);
   const fs::path target = dir.path() / "x.jpg";
   try {
@@ -242,7 +225,7 @@ TEST(Picture, UnknownExtensionIsInvalidInputNamingTheFile) {
 }
 
 TEST(Picture, BadOptionsAreInvalidInput) {
-  TempDir dir;
+  const ScratchDir dir("picture");
   const TetMesh mesh = box_grid(2, 2, 2);
   const fs::path target = dir.path() / "x.png";
   PictureOptions options;
@@ -275,7 +258,7 @@ TEST(Picture, BadOptionsAreInvalidInput) {
 }
 
 TEST(Picture, UnwritableFolderIsIoErrorAndLeavesNothing) {
-  TempDir dir;
+  const ScratchDir dir("picture");
   const TetMesh mesh = box_grid(2, 2, 2);
   const fs::path missing = dir.path() / "no_such_dir" / "x.png";
   try {
@@ -294,7 +277,7 @@ TEST(Picture, UnwritableFolderIsIoErrorAndLeavesNothing) {
 }
 
 TEST(Picture, ExistingFileIsReplacedOnlyOnSuccess) {
-  TempDir dir;
+  const ScratchDir dir("picture");
   const TetMesh mesh = box_grid(2, 2, 2);
   const fs::path target = dir.path() / "x.png";
   { std::ofstream(target) << "old contents\n"; }
