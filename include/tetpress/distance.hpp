@@ -79,6 +79,10 @@ struct DistanceParams {
   double root_growth = 1e-3;   // octree root = cubified bbox grown by this fraction of its side
   int bvh_leaf_triangles = 4;  // BVH: leaf size (triangles)
   WindingParams winding;       // for ambiguous sides (non-manifold or pinched features)
+  // false: closest points only (closest, closest_between, any_within). The pseudo-normals and
+  // winding numbers are not built, which saves most of the memory; the queries that answer a
+  // side (nearest, nearest_between, region_of, winding_numbers) throw std::logic_error.
+  bool sides = true;
 };
 
 struct NearestResult {

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
 
 #include <tbb/parallel_sort.h>
 
@@ -71,10 +74,14 @@ struct BoundaryDistance::Impl {
   // Vertex -> incident triangles, CSR.
   std::vector<int32_t> vt_offsets;
   std::vector<int32_t> vt_triangles;
-  WindingNumbers winding;
+  std::optional<WindingNumbers> winding;  // only with params.sides
 
-  Impl(const BoundaryModel& model, const DistanceParams& p)
-      : params(p), winding(model, p.winding) {}
+  Impl(const BoundaryModel& model, const DistanceParams& p) : params(p) {
+    if (p.sides) winding.emplace(model, p.winding);
+  }
+  void require_sides(const char* query) const {
+    if (!params.sides) throw std::logic_error(std::string("BoundaryDistance::") + query + ": built without sides");
+  }
 
   static uint64_t pair_bit(int32_t pair) { return uint64_t{1} << std::min(pair, 63); }
 
@@ -437,7 +444,7 @@ BoundaryDistance::BoundaryDistance(const BoundaryModel& model, const DistancePar
     throw InvalidInput("distance parameters: max_leaf_triangles >= 1, max_depth in [0, 32], "
                        "root_growth >= 0 required");
   }
-  m.vertices = model.vertices;
+  if (params.sides) m.vertices = model.vertices;  // the corners below are all the rest needs
   m.triangles = model.triangles;
   m.regions = model.triangle_regions;
   const std::size_t n = m.triangles.size();
@@ -447,7 +454,7 @@ BoundaryDistance::BoundaryDistance(const BoundaryModel& model, const DistancePar
   Box3 bbox;
   for (std::size_t t = 0; t < n; ++t) {
     const auto& tri = m.triangles[t];
-    m.corners[t] = {m.vertices[tri[0]], m.vertices[tri[1]], m.vertices[tri[2]]};
+    m.corners[t] = {model.vertices[tri[0]], model.vertices[tri[1]], model.vertices[tri[2]]};
     m.unit_normal[t] = normalized(triangle_area_vector(m.corners[t][0], m.corners[t][1],
                                                        m.corners[t][2]));
     for (const Vec3& v : m.corners[t]) bbox.extend(v);
@@ -462,7 +469,7 @@ BoundaryDistance::BoundaryDistance(const BoundaryModel& model, const DistancePar
     m.triangle_pair[t] =
         static_cast<int32_t>(std::lower_bound(m.pairs.begin(), m.pairs.end(), key) - m.pairs.begin());
   }
-  m.build_pseudo_normals();
+  if (params.sides) m.build_pseudo_normals();
   if (n == 0) return;
   if (params.structure == DistanceStructure::octree) {
     const Vec3 s = bbox.size();
@@ -502,7 +509,7 @@ NearestResult BoundaryDistance::nearest(const Vec3& p) const {
   if (out.triangle < 0) {
     out.region = 0;
   } else if (out.region < 0) {
-    out.region = impl_->winding.region_of(p);
+    out.region = impl_->winding->region_of(p);
     out.region_from_winding = true;
   }
   return out;
@@ -510,6 +517,7 @@ NearestResult BoundaryDistance::nearest(const Vec3& p) const {
 
 NearestResult BoundaryDistance::nearest_by_pseudo_normals(const Vec3& p) const {
   const Impl& m = *impl_;
+  m.require_sides("nearest");
   const Candidate c = m.search(p, -1);
   NearestResult out;
   out.distance = c.triangle < 0 ? inf : std::sqrt(c.d2);
@@ -558,6 +566,7 @@ NearestResult BoundaryDistance::closest_between(const Vec3& p, int32_t a, int32_
 
 NearestResult BoundaryDistance::nearest_between(const Vec3& p, int32_t a, int32_t b) const {
   const Impl& m = *impl_;
+  m.require_sides("nearest_between");
   NearestResult out;
   out.distance = inf;
   out.region = -1;
@@ -579,7 +588,10 @@ bool BoundaryDistance::any_within(const Vec3& p, double radius) const {
                                                            : impl_->any_within_octree(p, radius);
 }
 
-const WindingNumbers& BoundaryDistance::winding_numbers() const { return impl_->winding; }
+const WindingNumbers& BoundaryDistance::winding_numbers() const {
+  impl_->require_sides("winding_numbers");
+  return *impl_->winding;
+}
 
 DistanceStats BoundaryDistance::stats() const {
   const Impl& m = *impl_;

@@ -32,14 +32,13 @@ struct TwoDistances {
   double own = 0.0;
 };
 
-// Distances to one side's triangles. The search over every triangle runs on a copy labelled
-// as one pair (nearest_between needs no side decision, nearest() may consult the winding
-// numbers on the surface); its nearest triangle tells whether the own pair's distance is the
-// same, else a second search restricted to the pair answers.
+// Distances to one side's triangles: closest points only (no side is decided, so the
+// structure has no pseudo-normals or winding numbers). The nearest triangle of all tells
+// whether the own pair's distance is the same, else a search restricted to the pair answers.
 class Target {
  public:
   Target(const BoundaryModel& model, const std::vector<PairKey>& pairs)
-      : labelled_(model), unlabelled_(relabelled(model)), pair_(model.triangles.size()), has_pair_(pairs.size(), false) {
+      : distance_(model, closest_points_only()), pair_(model.triangles.size()), has_pair_(pairs.size(), false) {
     for (std::size_t t = 0; t < model.triangles.size(); ++t) {
       const PairKey key = key_of(model.triangle_regions[t]);
       pair_[t] = static_cast<int32_t>(std::lower_bound(pairs.begin(), pairs.end(), key) - pairs.begin());
@@ -49,26 +48,22 @@ class Target {
   bool has_pair(int32_t pair) const { return has_pair_[static_cast<std::size_t>(pair)]; }
 
   TwoDistances distances(const Vec3& p, int32_t pair, const PairKey& key) const {
-    const NearestResult any = unlabelled_.nearest_between(p, 0, 1);
+    const NearestResult any = distance_.closest(p);
     TwoDistances d{any.distance, kInf};
     if (any.triangle >= 0 && pair_[static_cast<std::size_t>(any.triangle)] == pair)
       d.own = any.distance;
     else if (has_pair(pair))
-      d.own = labelled_.nearest_between(p, key.first, key.second).distance;
+      d.own = distance_.closest_between(p, key.first, key.second).distance;
     return d;
   }
 
  private:
-  static BoundaryModel relabelled(const BoundaryModel& model) {
-    BoundaryModel copy;
-    copy.vertices = model.vertices;
-    copy.triangles = model.triangles;
-    copy.triangle_regions.assign(model.triangles.size(), RegionPair{1, 0});
-    copy.source = model.source;
-    return copy;
+  static DistanceParams closest_points_only() {
+    DistanceParams params;
+    params.sides = false;
+    return params;
   }
-  BoundaryDistance labelled_;
-  BoundaryDistance unlabelled_;
+  BoundaryDistance distance_;
   std::vector<int32_t> pair_;  // per triangle, index into the pairs
   std::vector<bool> has_pair_;
 };

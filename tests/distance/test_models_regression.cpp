@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <stdexcept>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -183,6 +184,39 @@ TEST_P(Models, QueriesMatchBruteForce) {
                 GetParam().name.c_str(), structure == DistanceStructure::octree ? "octree" : "bvh",
                 region_wrong, region_checked, ambiguous, pts.size());
   }
+}
+
+// Built without sides (DistanceParams::sides = false, as the fidelity measure builds it), the
+// structure answers closest() and closest_between() exactly as the full one answers nearest()
+// and nearest_between() (same distance, triangle and point), and refuses the side queries.
+TEST_P(Models, ClosestPointsWithoutSides) {
+  const BoundaryModel m = load(GetParam());
+  const std::vector<Vec3> pts = sample_points(m, 2000, 3);
+  std::vector<std::pair<int32_t, int32_t>> pairs;
+  for (const RegionPair& rp : m.triangle_regions) pairs.emplace_back(std::min(rp.from, rp.to), std::max(rp.from, rp.to));
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  const BoundaryDistance full(m);
+  DistanceParams params;
+  params.sides = false;
+  const BoundaryDistance bare(m, params);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const NearestResult a = full.nearest(pts[i]);
+    const NearestResult b = bare.closest(pts[i]);
+    ASSERT_EQ(a.distance, b.distance) << GetParam().name << " point " << i;
+    ASSERT_EQ(a.triangle, b.triangle);
+    ASSERT_EQ(a.closest, b.closest);
+    EXPECT_EQ(b.region, -1);
+    const auto& [lo, hi] = pairs[i % pairs.size()];
+    const NearestResult c = full.nearest_between(pts[i], lo, hi);
+    const NearestResult d = bare.closest_between(pts[i], lo, hi);
+    ASSERT_EQ(c.distance, d.distance);
+    ASSERT_EQ(c.triangle, d.triangle);
+  }
+  EXPECT_THROW((void)bare.nearest(pts[0]), std::logic_error);
+  EXPECT_THROW((void)bare.nearest_between(pts[0], pairs[0].first, pairs[0].second), std::logic_error);
+  EXPECT_THROW((void)bare.region_of(pts[0]), std::logic_error);
+  EXPECT_THROW((void)bare.winding_numbers(), std::logic_error);
 }
 
 // 100,000 points: nearest().region against the hierarchical winding numbers, and the
