@@ -115,8 +115,9 @@ struct CompressParams {
   bool record_history = false;  // fill CompressResult::history
   // The altitude springs are computed this many tets at a time into one buffer (memory, not
   // results: any value gives the same bits). Measured on spot -e 0.5% (1.2M tets): peak RSS
-  // 350 -> 292 MB against a buffer for every tet, no slower; 2^17 was 0.7 s slower.
-  std::size_t altitude_phase_tets = std::size_t{1} << 19;
+  // 350 -> 292 MB against a buffer for every tet, no slower; 2^15 (a 3 MB buffer) against 2^19:
+  // the stage's peak 272 -> 224 MB, its seconds the same within the run-to-run noise.
+  std::size_t altitude_phase_tets = std::size_t{1} << 15;
 };
 
 struct CompressStepStats {

@@ -262,8 +262,8 @@ DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams
       stats.edges_bisected = static_cast<int64_t>(edges.size());
       for (std::size_t k = 0; k < edges.size(); ++k) stats.internal_edges_bisected += force[k];
       const std::size_t first_midpoint = mesh.positions.size();
+      stars.reset();  // the split tets invalidate it; freed first, the bisection's arrays are the peak
       dmesh_detail::bisect_edges(mesh, edges, force, phi);
-      stars.reset();
       for (std::size_t k = 0; k < edges.size(); ++k) {
         if (!std::isfinite(mesh.phi[first_midpoint + k])) {
           throw InvalidInput("dmesh: signed distance is not finite at a bisection midpoint");
