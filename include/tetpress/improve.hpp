@@ -101,6 +101,11 @@ struct ImproveParams {
   bool smoothing = true;             // vertex smoothing
   int flips_first_rounds = 1;        // the first rounds flip before they smooth (the others smooth first)
   int max_ring = 10;                 // largest edge ring removed (n, >= 3)
+  // The flips are tried one tet at a time in quality order; those of this many worklist tets
+  // are worked out ahead in parallel, and one is redone at its turn where an earlier flip
+  // changed what it read. Speed only: any value gives the same mesh (0: none ahead). spot -l 16
+  // (49K edge removals), 2 threads: flips 2.2 -> 1.6 s.
+  int flip_chunk = 256;
   // Hull edges are removed (the 2-2 flip of two hull faces, with the tets beneath) only where
   // the two faces are flat within this fraction of the edge length (0: never); see flips.hpp.
   double boundary_flatness = 0.1;

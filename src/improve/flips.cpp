@@ -30,7 +30,7 @@ void emit_triangulation(const EdgeRemovalScratch& s, const std::vector<int32_t>&
 
 bool plan_edge_removal(const TetTopology& topology, const std::vector<Vec3>& x, int32_t a, int32_t b, int32_t t,
                        int max_ring, double boundary_flatness, const QualityWeights& weight, EdgeRemovalScratch& s,
-                       FlipPlan& plan) {
+                       FlipPlan& plan, const RemovalBar& bar) {
   topology.ring(a, b, t, s.ring);
   const bool open = s.ring.kind == RingKind::open;
   if (s.ring.kind == RingKind::interface || (open && !(boundary_flatness > 0.0))) return false;
@@ -45,13 +45,18 @@ bool plan_edge_removal(const TetTopology& topology, const std::vector<Vec3>& x, 
     if (topology.tet_with_edge(r.front(), r.back()) != kNoTet) return false;
   }
 
+  double quality_before = std::numeric_limits<double>::infinity();
+  for (const int32_t old : s.ring.tets) quality_before = std::min(quality_before, quality_of(x, topology.tet(old), weight));
+  // A tet at or below the bar spoils every triangulation it is in (invalid tets included).
+  const double floor = std::max(bar.quality, quality_before + bar.gain);
   s.triangle.assign(n * n * n, kInvalidQuality);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = i + 1; k < n; ++k)
       for (std::size_t j = k + 1; j < n; ++j) {
         const double above = tet_quality(x[at(r[i])], x[at(r[k])], x[at(r[j])], x[at(b)], weight);
-        if (above == kInvalidQuality) continue;
+        if (above == kInvalidQuality || above <= floor) continue;
         const double below = tet_quality(x[at(r[i])], x[at(r[j])], x[at(r[k])], x[at(a)], weight);
+        if (below <= floor) continue;
         s.triangle[(i * n + k) * n + j] = std::min(above, below);
       }
   s.best.assign(n * n, kInvalidQuality);
@@ -89,8 +94,7 @@ bool plan_edge_removal(const TetTopology& topology, const std::vector<Vec3>& x, 
   plan.label = topology.label(t);
   plan.removed = s.ring.tets;
   plan.quality_after = after;
-  plan.quality_before = std::numeric_limits<double>::infinity();
-  for (const int32_t old : plan.removed) plan.quality_before = std::min(plan.quality_before, quality_of(x, topology.tet(old), weight));
+  plan.quality_before = quality_before;
   emit_triangulation(s, r, a, b, n, 0, n - 1, plan.added);
   return true;
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "improve/tet_quality.hpp"
@@ -26,6 +27,15 @@ struct FlipPlan {
   std::vector<std::array<int32_t, 3>> new_hull;  // its new hull faces (sorted triples)
 };
 
+// The plans a caller can use: quality_after must exceed both `quality` and quality_before +
+// `gain` (the defaults take any valid plan). Triangulations that cannot do so are not worked
+// out: a triangle with a tet at or below the bar counts as invalid, which leaves the best
+// triangulation above the bar, its quality and its tets as they are.
+struct RemovalBar {
+  double quality = kInvalidQuality;
+  double gain = -std::numeric_limits<double>::infinity();
+};
+
 // Scratch space of the dynamic programme, reused between calls (one per thread).
 struct EdgeRemovalScratch {
   EdgeRing ring;
@@ -43,10 +53,11 @@ struct EdgeRemovalScratch {
 // r_0-r_(n-1) of the flip tet lie within boundary_flatness * the shorter of them of each other,
 // so the hull (it becomes (a, r_0, r_(n-1)), (b, r_0, r_(n-1))) moves by at most that. Returns
 // false when the edge cannot be removed or no triangulation is valid; otherwise the plan
-// (which may not improve: compare its qualities).
+// (which may not improve: compare its qualities). With a bar, false also when no triangulation
+// clears it.
 bool plan_edge_removal(const TetTopology& topology, const std::vector<Vec3>& x, int32_t a, int32_t b, int32_t t,
                        int max_ring, double boundary_flatness, const QualityWeights& weight,
-                       EdgeRemovalScratch& scratch, FlipPlan& plan);
+                       EdgeRemovalScratch& scratch, FlipPlan& plan, const RemovalBar& bar = {});
 
 // Plans the 2-3 flip of the face of t opposite its corner `corner`: the face (p, q, r) between
 // t = (p, q, r, d) and its neighbour (p, q, r, e), of one label, becomes the edge d-e with

@@ -77,8 +77,8 @@ void check_inputs(const TetMesh& mesh, const ImproveConstraints& c, const Improv
     throw InvalidInput("improve: max_angle_weight, radius_ratio_weight and feature_tolerance must be >= 0, min_improvement_deg > 0, "
                        "target_quality_deg, pending_floor_deg and last_pending_floor_deg finite");
   if (p.max_rounds < 0 || p.stall_rounds < 1 || !(p.stall_quality_deg >= 0.0) || p.smoothing_iterations < 0 || p.line_search_steps < 0 || p.max_ring < 3 || p.max_ring > 15 ||
-      p.last_rounds < 0 || p.flips_first_rounds < 0)
-    throw InvalidInput("improve: rounds, iterations and steps must be >= 0 and max_ring in [3, 15]");
+      p.last_rounds < 0 || p.flips_first_rounds < 0 || p.flip_chunk < 0)
+    throw InvalidInput("improve: rounds, iterations, steps and flip_chunk must be >= 0 and max_ring in [3, 15]");
 }
 
 }  // namespace

@@ -259,20 +259,60 @@ int64_t Schedule::smooth_worklist() {
   return changes;
 }
 
-FlipPlan Schedule::best_flip(int32_t t, EdgeRemovalScratch& scratch) {
+FlipPlan Schedule::best_flip(int32_t t, EdgeRemovalScratch& scratch, std::vector<int32_t>* read) const {
   FlipPlan plan, best;
   auto consider = [&](const FlipPlan& p) {
     if (p.quality_after <= p.quality_before + params_.min_improvement_deg) return;
     if (best.kind == FlipKind::none || p.quality_after > best.quality_after) best = p;
   };
   const Tet tet = topology_.tet(t);
-  for (const auto& e : kEdgeWings)
-    if (plan_edge_removal(topology_, positions_, tet[at(e[0])], tet[at(e[1])], t, params_.max_ring,
-                          params_.boundary_flatness, weights_, scratch, plan))
-      consider(plan);
+  for (const auto& e : kEdgeWings) {
+    // The bar of `consider`: plans below it are not worked out.
+    const RemovalBar bar{best.kind == FlipKind::none ? kInvalidQuality : best.quality_after, params_.min_improvement_deg};
+    const bool planned = plan_edge_removal(topology_, positions_, tet[at(e[0])], tet[at(e[1])], t, params_.max_ring,
+                                           params_.boundary_flatness, weights_, scratch, plan, bar);
+    if (read != nullptr) read->insert(read->end(), scratch.ring.apexes.begin(), scratch.ring.apexes.end());
+    if (planned) consider(plan);
+  }
   for (int corner = 0; corner < 4; ++corner)
     if (plan_face_flip(topology_, positions_, t, corner, weights_, plan)) consider(plan);
+  if (read != nullptr) {
+    read->insert(read->end(), tet.begin(), tet.end());
+    for (int corner = 0; corner < 4; ++corner)
+      if (const int32_t n = topology_.neighbour(t, corner); n != kNoTet)
+        read->insert(read->end(), topology_.tet(n).begin(), topology_.tet(n).end());
+  }
   return best;
+}
+
+bool Schedule::would_try(double q0, int32_t t) const {
+  return topology_.alive(t) && quality_[at(t)] == q0 && last_change(t) > tet_tried_[at(t)];
+}
+
+void Schedule::plan_ahead(int32_t t, PlannedFlip& out, EdgeRemovalScratch& scratch) const {
+  out.made = true;
+  out.tet = topology_.tet(t);
+  out.read.clear();
+  out.plan = best_flip(t, scratch, &out.read);
+  out.removed_tets.clear();
+  out.removed_labels.clear();
+  for (const int32_t r : out.plan.removed) {
+    out.removed_tets.push_back(topology_.tet(r));
+    out.removed_labels.push_back(topology_.label(r));
+  }
+}
+
+bool Schedule::still_holds(const PlannedFlip& planned, int32_t t, uint64_t planned_at) const {
+  if (!planned.made || topology_.tet(t) != planned.tet) return false;
+  for (const int32_t v : planned.read)
+    if (vertex_changed_[at(v)] > planned_at) return false;
+  // An undone insertion puts the same tets back, possibly in other slots.
+  for (std::size_t k = 0; k < planned.plan.removed.size(); ++k) {
+    const int32_t r = planned.plan.removed[k];
+    if (!topology_.alive(r) || topology_.tet(r) != planned.removed_tets[k] || topology_.label(r) != planned.removed_labels[k])
+      return false;
+  }
+  return true;
 }
 
 void Schedule::apply(const FlipPlan& plan) {
@@ -333,22 +373,41 @@ int64_t Schedule::flip_worklist() {
   EdgeRemovalScratch scratch;
   int64_t flips = 0;
   if (tet_tried_.size() < topology_.slot_count()) tet_tried_.resize(topology_.slot_count(), 0);
-  for (const auto& [q0, t] : ranked) {
-    if (!topology_.alive(t) || quality_[at(t)] != q0) continue;  // removed or changed by an earlier flip
-    if (last_change(t) <= tet_tried_[at(t)]) continue;  // nothing around it changed since its last try
-    tet_tried_[at(t)] = clock_;
-    ++stats_.flip_attempts;
-    const FlipPlan best = best_flip(t, scratch);
-    if (best.kind != FlipKind::none) {
-      apply(best);
-      ++flips;
-      continue;
+  // The tets are tried one by one in quality order, as below; their flips are worked out ahead
+  // for a chunk at a time in parallel, and one is redone at its turn only where an earlier flip
+  // of the chunk changed what it read (so the result is that of the plain loop, any threads).
+  const auto chunk = static_cast<std::size_t>(std::max(params_.flip_chunk, 1));
+  std::vector<PlannedFlip> planned(std::min(chunk, ranked.size()));
+  for (std::size_t c0 = 0; c0 < ranked.size(); c0 += chunk) {
+    const std::size_t c1 = std::min(ranked.size(), c0 + chunk);
+    const uint64_t planned_at = clock_;
+    if (params_.flip_chunk > 0) tbb::parallel_for(tbb::blocked_range<std::size_t>(c0, c1, 16), [&](const tbb::blocked_range<std::size_t>& r) {
+      EdgeRemovalScratch local;
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        PlannedFlip& p = planned[i - c0];
+        p.made = false;
+        if (would_try(ranked[i].first, ranked[i].second)) plan_ahead(ranked[i].second, p, local);
+      }
+    });
+    for (std::size_t i = c0; i < c1; ++i) {
+      const auto& [q0, t] = ranked[i];
+      // Not when removed or changed by an earlier flip, or when nothing around it changed since its last try.
+      if (!would_try(q0, t)) continue;
+      tet_tried_[at(t)] = clock_;
+      ++stats_.flip_attempts;
+      PlannedFlip& p = planned[i - c0];
+      const FlipPlan best = still_holds(p, t, planned_at) ? std::move(p.plan) : best_flip(t, scratch);
+      if (best.kind != FlipKind::none) {
+        apply(best);
+        ++flips;
+        continue;
+      }
+      if (q0 < params_.insertion_below_deg && try_relabel_flip(t, scratch)) {
+        ++flips;
+        continue;
+      }
+      if (params_.insertion && !late_rounds_ && q0 < params_.insertion_below_deg && try_insertion(t)) ++flips;
     }
-    if (q0 < params_.insertion_below_deg && try_relabel_flip(t, scratch)) {
-      ++flips;
-      continue;
-    }
-    if (params_.insertion && !late_rounds_ && q0 < params_.insertion_below_deg && try_insertion(t)) ++flips;
   }
   ++clock_;
   return flips;

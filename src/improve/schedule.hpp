@@ -66,8 +66,24 @@ class Schedule {
   // regions meet: it may take the label of a face neighbour when that lets a flip improve it
   // (its faces keep their vertices on the curves). Returns whether it did.
   bool try_relabel_flip(int32_t t, EdgeRemovalScratch& scratch);
-  // The best improving flip of t's edges and faces, or kind none.
-  FlipPlan best_flip(int32_t t, EdgeRemovalScratch& scratch);
+  // The best improving flip of t's edges and faces, or kind none. With `read`, the vertices of
+  // every tet it looked at are appended there (t's, the apexes of its edge rings, those of its
+  // face neighbours): while none of them changes, neither does the answer.
+  FlipPlan best_flip(int32_t t, EdgeRemovalScratch& scratch, std::vector<int32_t>* read = nullptr) const;
+  // A flip worked out ahead, in parallel, for a worklist tet, and whether the mesh still gives
+  // it: best_flip would answer the same as long as t holds the same tet, no vertex it read has
+  // changed since `planned_at`, and the slots the plan removes still hold the same tets.
+  struct PlannedFlip {
+    bool made = false;
+    Tet tet{};
+    FlipPlan plan;
+    std::vector<int32_t> read;
+    std::vector<Tet> removed_tets;
+    std::vector<int32_t> removed_labels;
+  };
+  void plan_ahead(int32_t t, PlannedFlip& out, EdgeRemovalScratch& scratch) const;
+  bool still_holds(const PlannedFlip& planned, int32_t t, uint64_t planned_at) const;
+  bool would_try(double q0, int32_t t) const;  // flip_worklist's test: t is tried now
   void apply(const FlipPlan& plan);
   int32_t origin(int32_t v) const {  // the vertex whose target v follows
     return static_cast<std::size_t>(v) < input_vertices_ ? v : parent_[static_cast<std::size_t>(v) - input_vertices_];

@@ -95,6 +95,43 @@ TEST(Flips, EdgeRemovalFindsTheBestTriangulation) {
   }
 }
 
+TEST(Flips, ABarLeavesThePlansAboveItAsTheyAre) {
+  // Random rings: with a bar, a plan comes back exactly when the plan without one clears it,
+  // and then with the same tets and qualities; bars at, below and above the best triangulation.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.25, 0.25);
+  int cleared = 0, refused = 0;
+  for (int n = 4; n <= 8; ++n) {
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<Vec3> ring = regular_ring(n, 1.0);
+      for (Vec3& p : ring) p += Vec3{u(rng), u(rng), u(rng)};
+      const TetMesh mesh = edge_star(ring, 0.6 + std::abs(u(rng)));
+      TetTopology topology(mesh);
+      EdgeRemovalScratch scratch;
+      FlipPlan free_plan;
+      if (!plan_edge_removal(topology, mesh.vertices, 0, 1, 0, 10, 0.0, kWeights, scratch, free_plan)) continue;
+      const double best = free_plan.quality_after, before = free_plan.quality_before;
+      for (const RemovalBar bar : {RemovalBar{best - 1.0}, RemovalBar{best}, RemovalBar{best - 0.5, best - before - 1.0},
+                                   RemovalBar{kInvalidQuality, best - before}, RemovalBar{kInvalidQuality, best - before - 0.25}}) {
+        FlipPlan plan;
+        const bool clears = best > std::max(bar.quality, before + bar.gain);
+        ASSERT_EQ(plan_edge_removal(topology, mesh.vertices, 0, 1, 0, 10, 0.0, kWeights, scratch, plan, bar), clears);
+        if (!clears) {
+          ++refused;
+          continue;
+        }
+        ++cleared;
+        EXPECT_EQ(plan.quality_after, best);
+        EXPECT_EQ(plan.quality_before, before);
+        EXPECT_EQ(plan.added, free_plan.added);
+        EXPECT_EQ(plan.removed, free_plan.removed);
+      }
+    }
+  }
+  EXPECT_GT(cleared, 100);
+  EXPECT_GT(refused, 100);
+}
+
 TEST(Flips, FourFourFlipIsTheRingOfFour) {
   // An octahedron whose edge 0-1 is much longer than the diagonals of the square ring.
   const TetMesh mesh = edge_star(regular_ring(4, 0.5), 1.5);

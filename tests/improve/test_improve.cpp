@@ -187,6 +187,31 @@ TEST(Improve, SameResultForAnyThreadCount) {
   EXPECT_EQ(one.tet_region, two.tet_region);
 }
 
+// The flips worked out ahead (ImproveParams::flip_chunk) change nothing: the plain loop, small
+// chunks (many plans redone) and the default give the same mesh and the same counts.
+TEST(Improve, FlipsWorkedOutAheadGiveThePlainLoopsMesh) {
+  const TetMesh start = kuhn_box(7, 6, 6, 0.45, 33);
+  ImproveParams plain;
+  plain.flip_chunk = 0;
+  TetMesh reference = start;
+  const ImproveResult expected = improve_mesh(reference, box_constraints(reference), plain);
+  int64_t removals = expected.stats.flips_23;
+  for (const int64_t n : expected.stats.edge_removals) removals += n;
+  ASSERT_GT(removals, 100);
+  ASSERT_GT(expected.stats.edge_splits[0], 0);  // insertions tried and kept, some undone in between
+  for (const int chunk : {1, 7, 256}) {
+    ImproveParams ahead;
+    ahead.flip_chunk = chunk;
+    TetMesh mesh = start;
+    const ImproveResult r = improve_mesh(mesh, box_constraints(mesh), ahead);
+    EXPECT_EQ(mesh.tets, reference.tets) << "chunk " << chunk;
+    EXPECT_EQ(mesh.vertices, reference.vertices) << "chunk " << chunk;
+    EXPECT_EQ(r.stats.flip_attempts, expected.stats.flip_attempts);
+    EXPECT_EQ(r.stats.edge_removals, expected.stats.edge_removals);
+    EXPECT_EQ(r.stats.smoothing_moves, expected.stats.smoothing_moves);
+  }
+}
+
 TEST(Improve, RejectsBadInput) {
   TetMesh mesh = kuhn_box(2, 2, 2, 0.1, 1);
   ImproveConstraints wrong_size;
@@ -198,6 +223,9 @@ TEST(Improve, RejectsBadInput) {
   ImproveParams bad;
   bad.max_ring = 2;
   EXPECT_THROW(improve_mesh(mesh, {}, bad), InvalidInput);
+  ImproveParams negative_chunk;
+  negative_chunk.flip_chunk = -1;
+  EXPECT_THROW(improve_mesh(mesh, {}, negative_chunk), InvalidInput);
   TetMesh broken = mesh;
   broken.tets[0][1] = -4;
   EXPECT_THROW(improve_mesh(broken, {}), InvalidInput);
@@ -238,6 +266,24 @@ TEST(ImproveModel, CompressedSpot) {
   for (std::size_t v = 0; v < improved.mesh.vertices.size(); ++v)
     if (improved.arrived[v]) worst = std::max(worst, distance.nearest(improved.mesh.vertices[v]).distance);
   EXPECT_LT(worst, 1e-9 * bounding_box(model).diagonal());
+}
+
+// The same on a real model with several regions (saltdome at level 10), where an undone
+// insertion puts tets back in other slots that flips worked out ahead had read: redone.
+TEST(ImproveModel, FlipsWorkedOutAheadOnSaltdome) {
+  BoundaryModel model = read_boundary_model({std::string(TETPRESS_DATA_DIR) + "/multi/saltdome/saltdome.msh"});
+  check_model(model);
+  MeshOptions options;
+  options.max_level = 10;
+  options.improve.flip_chunk = 0;
+  const PipelineResult plain = run_pipeline(model, options);
+  options.improve.flip_chunk = 256;
+  const PipelineResult ahead = run_pipeline(model, options);
+  ASSERT_TRUE(plain.stats.improved && ahead.stats.improved);
+  EXPECT_GT(plain.stats.improve.flip_attempts, 1000);
+  EXPECT_EQ(ahead.mesh.tets, plain.mesh.tets);
+  EXPECT_EQ(ahead.mesh.vertices, plain.mesh.vertices);
+  EXPECT_EQ(ahead.mesh.tet_region, plain.mesh.tet_region);
 }
 
 // The last rounds place halted vertices the rounds before could not, never below their floor
