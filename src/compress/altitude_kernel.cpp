@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "compress/lanes.hpp"
+#include "core/lanes.hpp"
 
 namespace tetpress::compress_detail {
 namespace {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "compress/lanes.hpp"
+#include "core/lanes.hpp"
 #include "compress/springs.hpp"
 
 namespace tetpress::compress_detail {

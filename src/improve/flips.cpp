@@ -53,10 +53,10 @@ bool plan_edge_removal(const TetTopology& topology, const std::vector<Vec3>& x, 
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = i + 1; k < n; ++k)
       for (std::size_t j = k + 1; j < n; ++j) {
-        const double above = tet_quality(x[at(r[i])], x[at(r[k])], x[at(r[j])], x[at(b)], weight);
-        if (above == kInvalidQuality || above <= floor) continue;
-        const double below = tet_quality(x[at(r[i])], x[at(r[j])], x[at(r[k])], x[at(a)], weight);
-        if (below <= floor) continue;
+        // Both tets of the triangle at once (the bits of one at a time).
+        const auto [above, below] = tet_quality_pair({x[at(r[i])], x[at(r[k])], x[at(r[j])], x[at(b)]},
+                                                     {x[at(r[i])], x[at(r[j])], x[at(r[k])], x[at(a)]}, weight);
+        if (above == kInvalidQuality || above <= floor || below <= floor) continue;
         s.triangle[(i * n + k) * n + j] = std::min(above, below);
       }
   s.best.assign(n * n, kInvalidQuality);

@@ -425,7 +425,20 @@ std::vector<int32_t> Schedule::stars_of(const std::vector<int32_t>& vertices) co
 
 double Schedule::lowest_quality(const std::vector<int32_t>& slots, bool stored) const {
   double lowest = std::numeric_limits<double>::infinity();
-  for (const int32_t r : slots) lowest = std::min(lowest, stored ? quality_[at(r)] : quality_of_slot(r));
+  if (stored) {
+    for (const int32_t r : slots) lowest = std::min(lowest, quality_[at(r)]);
+    return lowest;
+  }
+  const auto corners = [&](int32_t r) {
+    const Tet& k = topology_.tet(r);
+    return std::array<Vec3, 4>{positions_[at(k[0])], positions_[at(k[1])], positions_[at(k[2])], positions_[at(k[3])]};
+  };
+  std::size_t i = 0;
+  for (; i + 1 < slots.size(); i += 2) {
+    const auto pair = tet_quality_pair(corners(slots[i]), corners(slots[i + 1]), weights_);
+    lowest = std::min(std::min(lowest, pair[0]), pair[1]);
+  }
+  if (i < slots.size()) lowest = std::min(lowest, quality_of_slot(slots[i]));
   return lowest;
 }
 

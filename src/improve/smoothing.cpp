@@ -26,13 +26,19 @@ std::array<Vec3, 4> corners_with(const SmoothingWorld& w, const Tet& t, int32_t 
 }
 
 // The minimum quality of the star with v at y; stops at the first tet at or below `bound`.
+// Two tets at a time (tet_quality_pair), so past the bound one more tet may be in the minimum:
+// the answer is at or below the bound either way.
 double star_quality(const SmoothingWorld& w, int32_t v, std::span<const int32_t> star, const Vec3& y, const QualityWeights& weight,
                     double bound) {
   double q = std::numeric_limits<double>::infinity();
-  for (const int32_t t : star) {
-    q = std::min(q, tet_quality(corners_with(w, w.topology.tet(t), v, y), weight));
-    if (q <= bound) break;
+  std::size_t i = 0;
+  for (; i + 1 < star.size(); i += 2) {
+    const auto pair = tet_quality_pair(corners_with(w, w.topology.tet(star[i]), v, y),
+                                       corners_with(w, w.topology.tet(star[i + 1]), v, y), weight);
+    q = std::min(std::min(q, pair[0]), pair[1]);
+    if (q <= bound) return q;
   }
+  if (i < star.size()) q = std::min(q, tet_quality(corners_with(w, w.topology.tet(star[i]), v, y), weight));
   return q;
 }
 
@@ -115,11 +121,16 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
   s.ordered.clear();
   s.quality.clear();
   double fx = std::numeric_limits<double>::infinity();
-  for (const int32_t t : star) {
-    const double q = tet_quality(corners_with(w, w.topology.tet(t), v, x), params.weight);
-    s.quality.push_back(q);
-    fx = std::min(fx, q);
+  for (std::size_t i = 0; i < star.size(); i += 2) {
+    const std::array<Vec3, 4> first = corners_with(w, w.topology.tet(star[i]), v, x);
+    if (i + 1 == star.size()) {
+      s.quality.push_back(tet_quality(first, params.weight));
+    } else {
+      const auto pair = tet_quality_pair(first, corners_with(w, w.topology.tet(star[i + 1]), v, x), params.weight);
+      s.quality.insert(s.quality.end(), pair.begin(), pair.end());
+    }
   }
+  for (const double q : s.quality) fx = std::min(fx, q);
   s.order.resize(star.size());
   std::iota(s.order.begin(), s.order.end(), 0);
   std::sort(s.order.begin(), s.order.end(), [&](int32_t a, int32_t b) {

@@ -29,6 +29,8 @@ double tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, c
 inline double tet_quality(const std::array<Vec3, 4>& p, const QualityWeights& w) {
   return tet_quality(p[0], p[1], p[2], p[3], w);
 }
+// tet_quality of two tets at once (two lanes of one vector register): the same bits.
+std::array<double, 2> tet_quality_pair(const std::array<Vec3, 4>& p, const std::array<Vec3, 4>& q, const QualityWeights& w);
 
 // q with the smallest and largest dihedral angles (degrees, to about 1e-6 degrees: as
 // ../shared/tools/tetquality's to its printed digits); an invalid tet gets them from the exact

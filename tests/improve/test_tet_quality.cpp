@@ -2,7 +2,9 @@
 // needle), agreement with the writers' dihedral angles, and gradients against differences.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "improve/tet_quality.hpp"
@@ -75,6 +77,39 @@ TEST(TetQuality, AgreesWithTheWritersAngles) {
     ++checked;
   }
   EXPECT_GT(checked, 1900);
+}
+
+// Two tets at once give the bits of one at a time, for every weighting: random tets of any
+// shape and scale (positive, inverted, nearly flat, needles, a repeated corner), in both lanes.
+TEST(TetQuality, PairsGiveTheBitsOfSingleTets) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> kind(0, 4);
+  const auto random_tet = [&]() {
+    std::array<Vec3, 4> p;
+    const double scale = std::pow(10.0, 3.0 * u(rng));
+    for (Vec3& c : p) c = scale * Vec3{u(rng), u(rng), u(rng)};
+    switch (kind(rng)) {
+      case 0: p[3] = (1.0 / 3.0) * (p[0] + p[1] + p[2]) + 1e-9 * scale * Vec3{u(rng), u(rng), u(rng)}; break;  // flat
+      case 1: for (int k = 1; k < 4; ++k) p[k] = p[0] + 1e-3 * (p[k] - p[0]) + (k * scale) * Vec3{1, 0, 0}; break;  // needle
+      case 2: p[2] = p[1]; break;  // a repeated corner
+      default: break;
+    }
+    return p;
+  };
+  int valid = 0, invalid = 0;
+  for (const QualityWeights w : {kDefault, kAngles, QualityWeights{0.0, 0.0}, QualityWeights{0.0, 250.0}}) {
+    for (int trial = 0; trial < 4000; ++trial) {
+      const std::array<Vec3, 4> a = random_tet(), b = random_tet();
+      const std::array<double, 2> pair = tet_quality_pair(a, b, w);
+      const double qa = tet_quality(a, w), qb = tet_quality(b, w);
+      ASSERT_EQ(std::bit_cast<uint64_t>(pair[0]), std::bit_cast<uint64_t>(qa)) << trial << ": " << pair[0] << " vs " << qa;
+      ASSERT_EQ(std::bit_cast<uint64_t>(pair[1]), std::bit_cast<uint64_t>(qb)) << trial << ": " << pair[1] << " vs " << qb;
+      (qa == kInvalidQuality ? invalid : valid) += 1;
+    }
+  }
+  EXPECT_GT(valid, 4000);
+  EXPECT_GT(invalid, 4000);  // inverted ones are half of the random ones
 }
 
 TEST(TetQuality, GradientMatchesCentralDifferences) {

@@ -1,5 +1,6 @@
 // Two doubles in one vector register (GCC/Clang vector extension, IEEE arithmetic per lane):
-// what the vectorized kernels of the step loop compute with, bitwise as scalar code would.
+// what the vectorized kernels (compression step, tet quality) compute with, bitwise as scalar
+// code would.
 #pragma once
 
 #include <cmath>
@@ -9,7 +10,7 @@
 #include <emmintrin.h>
 #endif
 
-namespace tetpress::compress_detail {
+namespace tetpress {
 
 constexpr std::size_t kLanes = 2;
 typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
@@ -27,4 +28,13 @@ inline Lanes lane_sqrt(Lanes a) {
 #endif
 }
 
-}  // namespace tetpress::compress_detail
+// |a| per lane (the sign bit cleared, as std::abs).
+inline Lanes lane_abs(Lanes a) {
+#if defined(__SSE2__)
+  return reinterpret_cast<Lanes>(_mm_andnot_pd(_mm_set1_pd(-0.0), reinterpret_cast<__m128d>(a)));
+#else
+  return Lanes{std::abs(a[0]), std::abs(a[1])};
+#endif
+}
+
+}  // namespace tetpress
