@@ -381,14 +381,15 @@ int64_t Schedule::flip_worklist() {
   for (std::size_t c0 = 0; c0 < ranked.size(); c0 += chunk) {
     const std::size_t c1 = std::min(ranked.size(), c0 + chunk);
     const uint64_t planned_at = clock_;
-    if (params_.flip_chunk > 0) tbb::parallel_for(tbb::blocked_range<std::size_t>(c0, c1, 16), [&](const tbb::blocked_range<std::size_t>& r) {
+    const auto plan_range = [&](const tbb::blocked_range<std::size_t>& r) {
       EdgeRemovalScratch local;
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
         PlannedFlip& p = planned[i - c0];
         p.made = false;
         if (would_try(ranked[i].first, ranked[i].second)) plan_ahead(ranked[i].second, p, local);
       }
-    });
+    };
+    if (params_.flip_chunk > 0) tbb::parallel_for(tbb::blocked_range<std::size_t>(c0, c1, 16), plan_range);
     for (std::size_t i = c0; i < c1; ++i) {
       const auto& [q0, t] = ranked[i];
       // Not when removed or changed by an earlier flip, or when nothing around it changed since its last try.
