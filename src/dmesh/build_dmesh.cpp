@@ -274,6 +274,8 @@ DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams
       const std::vector<int32_t> chosen = choose_enveloped(mesh, ev, phi, params.later_pass_rule);
       for (const int32_t v : chosen) mesh.forced[static_cast<std::size_t>(v)] = 1;
       stats.vertices_enveloped_later += static_cast<int64_t>(chosen.size());
+      // No bisection follows: the tets and phi, so the 25% rule's failures, stay as they are.
+      if (mesh.fixed_fails.empty()) mesh.fixed_fails = dmesh_detail::failing_vertices(mesh, ratio);
     }
   }
 

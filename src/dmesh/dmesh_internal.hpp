@@ -32,6 +32,9 @@ struct WorkMesh {
   std::vector<std::vector<int32_t>> cell_data;   // per array, per tet
   std::size_t level_slot = 0;                    // which cell_data array is "level"
   std::size_t input_vertices = 0;
+  // Per vertex, when not empty: the 25% rule's failures, given instead of found from the tets
+  // (a band of a larger mesh, whose border vertices miss some neighbours).
+  std::vector<uint8_t> fixed_fails;
 };
 
 using Face = std::array<int32_t, 3>;  // sorted vertex indices
@@ -120,6 +123,8 @@ struct Evaluation {
 // ratio = (1 - f) / f of the 25% rule; collapse_ratio of DMeshParams (0: no (d) check).
 // envelope() fills only enveloped, kept and marked (and the tets and enveloped counts).
 Evaluation envelope(const WorkMesh& mesh, double ratio);
+// Per vertex: 1 when phi < 0 and some neighbour has phi_j > -ratio * phi_i (the 25% rule fails).
+std::vector<uint8_t> failing_vertices(const WorkMesh& mesh, double ratio);
 Evaluation evaluate(const WorkMesh& mesh, double ratio, double collapse_ratio);
 
 // The grid_boundary flags of the input grid: 1 on every vertex of a face owned by one tet.

@@ -81,16 +81,12 @@ std::vector<uint8_t> box_boundary_vertices(const std::vector<Vec3>& positions) {
   return flags;
 }
 
-Evaluation envelope(const WorkMesh& mesh, double ratio) {
-  const std::size_t nv = mesh.positions.size();
-  const std::size_t nt = mesh.tets.size();
+std::vector<uint8_t> failing_vertices(const WorkMesh& mesh, double ratio) {
   const auto& tets = mesh.tets;
   const auto& phi = mesh.phi;
-  Evaluation ev;
-
   // The 25% rule: a vertex with phi < 0 fails when some neighbour has phi_j > -ratio * phi_i.
-  std::vector<uint8_t> fails(nv, 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+  std::vector<uint8_t> fails(mesh.positions.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t t = r.begin(); t != r.end(); ++t) {
       const Tet& tet = tets[t];
       for (int i = 0; i < 4; ++i) {
@@ -106,6 +102,18 @@ Evaluation envelope(const WorkMesh& mesh, double ratio) {
       }
     }
   });
+  return fails;
+}
+
+Evaluation envelope(const WorkMesh& mesh, double ratio) {
+  const std::size_t nv = mesh.positions.size();
+  const std::size_t nt = mesh.tets.size();
+  const auto& tets = mesh.tets;
+  const auto& phi = mesh.phi;
+  Evaluation ev;
+
+  const std::vector<uint8_t> computed = mesh.fixed_fails.empty() ? failing_vertices(mesh, ratio) : std::vector<uint8_t>{};
+  const std::vector<uint8_t>& fails = mesh.fixed_fails.empty() ? computed : mesh.fixed_fails;
   ev.enveloped.assign(nv, 0);
   const bool any_barred = !mesh.barred.empty();
   tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) {
@@ -139,13 +147,14 @@ Evaluation envelope(const WorkMesh& mesh, double ratio) {
   return ev;
 }
 
-std::vector<uint64_t> collapsing_edges(const WorkMesh& mesh, const Evaluation& ev, double collapse_ratio) {
+// (d) among the edges of `layer` (kept tets, the only ones with two marked corners).
+std::vector<uint64_t> collapsing_edges(const WorkMesh& mesh, const Evaluation& ev, const std::vector<int32_t>& layer,
+                                       double collapse_ratio) {
   if (!(collapse_ratio > 0.0)) return {};
   const auto& phi = mesh.phi;
   const double ratio2 = collapse_ratio * collapse_ratio;
-  std::vector<uint64_t> edges = collect_sorted<uint64_t>(mesh.tets.size(), [&](std::size_t t, std::vector<uint64_t>& out) {
-    if (ev.kept[t] == 0) return;
-    const Tet& tet = mesh.tets[t];
+  std::vector<uint64_t> edges = collect_sorted<uint64_t>(layer.size(), [&](std::size_t i, std::vector<uint64_t>& out) {
+    const Tet& tet = mesh.tets[static_cast<std::size_t>(layer[i])];
     for (const auto& e : kTetEdges) {
       const auto a = static_cast<std::size_t>(tet[e[0]]), b = static_cast<std::size_t>(tet[e[1]]);
       if (ev.marked[a] == 0 || ev.marked[b] == 0 || !(std::min(phi[a], phi[b]) < 0.0)) continue;
@@ -170,9 +179,19 @@ Evaluation evaluate(const WorkMesh& mesh, double ratio, double collapse_ratio) {
   tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) {
     candidate[v] = (ev.marked[v] != 0 || (ev.enveloped[v] != 0 && mesh.grid_boundary[v] != 0)) ? 1 : 0;
   });
-  const std::vector<Face> faces = collect_sorted<Face>(nt, [&](std::size_t t, std::vector<Face>& out) {
+  // The kept tets with a candidate corner, in order (a marked corner is a candidate): every
+  // face and edge looked at below is theirs, so one sweep over all tets finds them.
+  const std::vector<int32_t> layer = collect_sorted<int32_t>(nt, [&](std::size_t t, std::vector<int32_t>& out) {
     if (ev.kept[t] == 0) return;
-    const Tet& tet = tets[t];
+    for (const int32_t v : tets[t]) {
+      if (candidate[static_cast<std::size_t>(v)] != 0) {
+        out.push_back(static_cast<int32_t>(t));
+        return;
+      }
+    }
+  });
+  const std::vector<Face> faces = collect_sorted<Face>(layer.size(), [&](std::size_t i, std::vector<Face>& out) {
+    const Tet& tet = tets[static_cast<std::size_t>(layer[i])];
     for (const auto& f : kTetFaces) {
       const int32_t a = tet[f[0]], b = tet[f[1]], c = tet[f[2]];
       if (candidate[static_cast<std::size_t>(a)] != 0 && candidate[static_cast<std::size_t>(b)] != 0 &&
@@ -214,9 +233,8 @@ Evaluation evaluate(const WorkMesh& mesh, double ratio, double collapse_ratio) {
 
   // Internal edges of kept tets with both ends marked: (a).
   {
-    std::vector<uint64_t> edges = collect_sorted<uint64_t>(nt, [&](std::size_t t, std::vector<uint64_t>& out) {
-      if (ev.kept[t] == 0) return;
-      const Tet& tet = tets[t];
+    std::vector<uint64_t> edges = collect_sorted<uint64_t>(layer.size(), [&](std::size_t i, std::vector<uint64_t>& out) {
+      const Tet& tet = tets[static_cast<std::size_t>(layer[i])];
       for (const auto& e : kTetEdges) {
         const int32_t a = tet[e[0]], b = tet[e[1]];
         if (ev.marked[static_cast<std::size_t>(a)] != 0 && ev.marked[static_cast<std::size_t>(b)] != 0) {
@@ -257,7 +275,7 @@ Evaluation evaluate(const WorkMesh& mesh, double ratio, double collapse_ratio) {
   }
 
   // Edges that the compression would crush: (d).
-  ev.collapsing_edges = collapsing_edges(mesh, ev, collapse_ratio);
+  ev.collapsing_edges = collapsing_edges(mesh, ev, layer, collapse_ratio);
 
   DMeshPassCounts& c = ev.counts;
   c.boundary_faces = static_cast<int64_t>(ev.boundary_faces.size());
