@@ -201,7 +201,7 @@ TEST(DMeshEvaluate, LayerSweepAndGivenFailuresGiveThePlainAnswers) {
     EXPECT_EQ(given.enveloped, computed.enveloped);
     EXPECT_EQ(given.marked, computed.marked);
     EXPECT_EQ(given.boundary_faces, computed.boundary_faces);
-    // The given failures are the ones used: none given, more vertices are enveloped.
+    // The given failures are the ones used: given as none, more vertices are enveloped.
     std::fill(mesh.fixed_fails.begin(), mesh.fixed_fails.end(), uint8_t{0});
     EXPECT_NE(dmesh_detail::envelope(mesh, ratio).enveloped, computed.enveloped);
   }
