@@ -33,7 +33,7 @@ struct WorkMesh {
   std::size_t level_slot = 0;                    // which cell_data array is "level"
   std::size_t input_vertices = 0;
   // Per vertex, when not empty: the 25% rule's failures, given instead of found from the tets
-  // (a band of a larger mesh, whose border vertices miss some neighbours).
+  // (set once no bisection follows, when the tets and phi no longer change).
   std::vector<uint8_t> fixed_fails;
 };
 

@@ -147,7 +147,8 @@ Evaluation envelope(const WorkMesh& mesh, double ratio) {
   return ev;
 }
 
-// (d) among the edges of `layer` (kept tets, the only ones with two marked corners).
+// (d) among the edges of `layer`, the kept tets with a candidate corner (every kept tet with two
+// marked corners is one).
 std::vector<uint64_t> collapsing_edges(const WorkMesh& mesh, const Evaluation& ev, const std::vector<int32_t>& layer,
                                        double collapse_ratio) {
   if (!(collapse_ratio > 0.0)) return {};
