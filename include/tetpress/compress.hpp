@@ -51,9 +51,10 @@
 // brought fewer than stall_arrival_fraction * the marked count new arrivals: the last few
 // vertices that keep trying can take hundreds of steps over the whole d-mesh (saltdome -l 13:
 // 87 arrivals in the last 300 of 359 steps); they are left to the improvement stage's placement.
-// (Off by default: on one region the later steps, arrivals or not, still relax the mesh, and
-// stopping early costs angles: cheburashka -e 0.5% 26.0/127.9 -> 25.0/137.4 deg, rocker-arm
-// -e 0.5% -> 23.8/132.5 with 20 steps.)
+// (Off by default here, where nothing follows the compression. Measured before the
+// improvement stage, stopping early cost angles on one region, the later steps relaxing the
+// mesh: cheburashka -e 0.5% 26.0/127.9 -> 25.0/137.4 deg; with the improvement after it, it
+// does not, and tetpress stops one region after 10 such steps, several after 20: MeshOptions.)
 //
 // Boundary queries: the signed distance is 1-Lipschitz, so a marked vertex is queried only
 // when the path travelled since its last query could have reached the surface (within the

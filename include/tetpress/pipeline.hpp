@@ -56,8 +56,15 @@ struct MeshOptions {
   // there are 20 / 140 degrees): boxes_sphere -l 12 kept its sphere 2.2% short of its volume
   // without these rounds, 1.0% with them down to 22 degrees, 0.9% down to 21.
   double multi_region_last_pending_floor_deg = 21.0;
-  // For several regions the compression stops when 20 steps bring fewer arrivals than 0.1% of
-  // the marked vertices (CompressParams::stall_steps; 0: as `compress` says).
+  // The compression stops when this many steps bring fewer arrivals than 0.1% of the marked
+  // vertices (CompressParams::stall_steps; 0: as `compress` says); the vertices still on their
+  // way are placed by the improvement stage. One region: 10 steps. The last ~60% of the steps
+  // brought 0.02% of the arrivals (spot -e 0.5%: 75,005 -> 75,022 of 75,764 after step 30 of
+  // 75), and stopping there leaves the improved angles as they were (the mean change of the min
+  // dihedral over 12 runs of 4 models was +0.05 deg) and the compression 15-65% shorter
+  // (spot -e 0.5% 4.9 -> 3.0 s, cheburashka -e 0.5% 8.1 -> 3.1 s). Several regions: 20 (10
+  // cost angles there: boxes_sphere -l 12 22.7 -> 21.3 deg).
+  int one_region_stall_steps = 10;
   int multi_region_stall_steps = 20;
   // An open or self-intersecting model: the solid it evidently encloses comes from its winding
   // numbers (WindingSolid): parts inside other parts are no target, sheets become plates of

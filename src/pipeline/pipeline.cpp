@@ -652,7 +652,8 @@ class PipelineRun {
       for (const auto& [name, values] : result_.mesh.int_cell_data)
         if (name == "level" && !values.empty()) deepest = std::max(deepest, *std::max_element(values.begin(), values.end()));
       CompressParams cp = options_.compress;
-      if (stats_.multi_region && options_.multi_region_stall_steps > 0) cp.stall_steps = options_.multi_region_stall_steps;
+      const int stall_steps = stats_.multi_region ? options_.multi_region_stall_steps : options_.one_region_stall_steps;
+      if (stall_steps > 0) cp.stall_steps = stall_steps;
       const CompressResult compressed =
           compress_to_boundary(result_.mesh, result_.marked, deepest, boundary, cp, compress_progress);
       result_.mesh.vertices = compressed.positions;

@@ -268,6 +268,38 @@ TEST(ImproveModel, CompressedSpot) {
   EXPECT_LT(worst, 1e-9 * bounding_box(model).diagonal());
 }
 
+// One region: the compression stops once 10 steps bring fewer than 0.1% of the marked vertices
+// (homer at level 11: 179 steps without the rule, 54 with it), the improvement places the
+// vertices left on their way, and the mesh is as good and as close to the input as without.
+TEST(ImproveModel, OneRegionCompressionStopsWhenArrivalsStall) {
+  BoundaryModel model = read_boundary_model({std::string(TETPRESS_DATA_DIR) + "/single/homer.obj"});
+  check_model(model);
+  MeshOptions options;
+  options.max_level = 11;
+  options.one_region_stall_steps = 0;  // as the compression's default: never
+  const PipelineResult plain = run_pipeline(model, options);
+  options.one_region_stall_steps = 10;
+  const PipelineResult stalled = run_pipeline(model, options);
+  ASSERT_TRUE(plain.stats.improved && stalled.stats.improved);
+  EXPECT_FALSE(plain.stats.compress_stalled);
+  EXPECT_TRUE(stalled.stats.compress_stalled);
+  EXPECT_LT(2 * stalled.stats.compress_steps, plain.stats.compress_steps);
+  EXPECT_GT(stalled.stats.still_moving + stalled.stats.stuck, plain.stats.still_moving + plain.stats.stuck);
+  const BoundaryDistance distance(model);
+  const double finest = stalled.stats.finest_edge_length;
+  for (const PipelineResult* r : {&plain, &stalled}) {
+    const QualitySummary q = summarize_quality(r->mesh);
+    EXPECT_EQ(q.n_inverted + q.n_zero_volume + q.n_nonpositive, 0);
+    EXPECT_GE(q.min_dihedral_deg, 25.0);  // 26.0 and 26.1
+    EXPECT_LE(q.max_dihedral_deg, 130.0);  // 128.0 and 126.5
+    // Every marked vertex ends within half a finest edge of the input (placed or nearly).
+    double worst = 0.0;
+    for (std::size_t v = 0; v < r->mesh.vertices.size(); ++v)
+      if (r->marked[v]) worst = std::max(worst, distance.nearest(r->mesh.vertices[v]).distance);
+    EXPECT_LT(worst, 0.5 * finest);
+  }
+}
+
 // The same on a real model with several regions (saltdome at level 10), where an undone
 // insertion puts tets back in other slots that flips worked out ahead had read: redone.
 TEST(ImproveModel, FlipsWorkedOutAheadOnSaltdome) {
