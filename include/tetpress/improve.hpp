@@ -143,6 +143,7 @@ struct ImproveRound {
   int64_t placed = 0;          // pending vertices moved (all or part of the way)
   int64_t smoothing_moves = 0;
   int64_t flips = 0;
+  double seconds = 0.0;  // wall time of the round
 };
 
 struct ImproveStats {

@@ -652,7 +652,14 @@ void Schedule::flip_step(ImproveRound& round) {
   rebuild_worklist(touched_);
 }
 
+ImproveRound Schedule::open_round() {
+  touched_.clear();
+  round_start_ = std::chrono::steady_clock::now();
+  return ImproveRound{};
+}
+
 void Schedule::close_round(ImproveRound& round) {
+  round.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - round_start_).count();
   round.worklist = static_cast<int64_t>(worklist_.size());
   round.min_quality = params_.target_quality_deg;
   for (const int32_t t : worklist_) round.min_quality = std::min(round.min_quality, quality_[at(t)]);
@@ -665,8 +672,7 @@ int Schedule::run() {
   int64_t best_worklist = std::numeric_limits<int64_t>::max();
   int stalled = 0;
   for (; rounds < params_.max_rounds; ++rounds) {
-    touched_.clear();
-    ImproveRound round;
+    ImproveRound round = open_round();
     {
       const Stopwatch watch(stats_.placement_seconds);
       round.placed = place_pending_vertices(params_.pending_floor_deg);
@@ -700,8 +706,7 @@ int Schedule::run() {
   if (!eligible.empty()) {
     late_rounds_ = true;  // no vertex insertion: too dear for the tets placement makes
     for (int last = 0; last < params_.last_rounds; ++last) {
-      touched_.clear();
-      ImproveRound round;
+      ImproveRound round = open_round();
       {
         const Stopwatch watch(stats_.placement_seconds);
         round.placed = place_pending_vertices(params_.last_pending_floor_deg, &eligible);
@@ -718,8 +723,7 @@ int Schedule::run() {
   // smoothing and flips around what it changed.
   if (params_.contraction && params_.flips) {
     for (int c = 0; c < params_.contraction_rounds; ++c) {
-      touched_.clear();
-      ImproveRound round;
+      ImproveRound round = open_round();
       {
         const Stopwatch watch(stats_.contraction_seconds);
         round.flips = contract_worklist();

@@ -2,6 +2,7 @@
 // smoothing and sequential flips over the tets below the quality target.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -43,6 +44,7 @@ class Schedule {
   // worklist rebuilt after each), and its close: the worklist's size and lowest quality recorded.
   void smoothing_step(ImproveRound& round);
   void flip_step(ImproveRound& round);
+  ImproveRound open_round();  // touched_ cleared, the round's clock started
   void close_round(ImproveRound& round);
   int64_t flip_worklist();
   // Splits an edge of t where that, with the new vertex and its neighbours smoothed, raises the
@@ -115,6 +117,7 @@ class Schedule {
   std::vector<double> quality_;    // per slot (dead slots: stale)
   std::vector<int32_t> worklist_;  // slots with q < target, ascending
   std::vector<int32_t> touched_;   // slots changed this round
+  std::chrono::steady_clock::time_point round_start_;  // open_round
   // Work is skipped where nothing changed since the last try. A tick counts every smoothing
   // batch and every flip; a vertex is stamped with the tick of any change of its position, of
   // a neighbour's position or of its incident tets.

@@ -748,6 +748,15 @@ class PipelineRun {
                  s.min_dihedral_before_deg, s.max_dihedral_before_deg, s.min_dihedral_after_deg, s.max_dihedral_after_deg,
                  s.worklist_before, s.worklist_after, removals, s.flips_23, s.smoothing_moves, s.edge_contractions,
                  s.pending_placed, s.pending, s.rounds);
+    for (std::size_t r = 0; r < s.history.size(); ++r) {
+      const ImproveRound& round = s.history[r];
+      spdlog::debug(
+          "improve: round {}: {} placed, {} smoothing moves, {} flips; {} tets below target, lowest q {:.2f} "
+          "deg; "
+          "{:.3f} s",
+          r + 1, round.placed, round.smoothing_moves, round.flips, round.worklist, round.min_quality,
+          round.seconds);
+    }
   }
 
   // Where the boundary is beyond the tolerance: points there, a radius around them and the
