@@ -107,6 +107,13 @@ struct DistanceStats {
   int32_t region_pairs = 0;
 };
 
+// A value per triangle and its minimum below every node of one BoundaryDistance's search
+// structure (BoundaryDistance::minima): what any_within_below prunes the search by.
+struct TriangleMinima {
+  std::vector<double> per_triangle;
+  std::vector<double> per_node;
+};
+
 // Distances to the triangles of a BoundaryModel (it copies what it needs from the model).
 // Immutable after construction; every query is const and thread-safe.
 class BoundaryDistance {
@@ -128,6 +135,12 @@ class BoundaryDistance {
   NearestResult nearest_between(const Vec3& p, int32_t a, int32_t b) const;
   // True when some triangle lies within `radius` of p (closed: distance <= radius).
   bool any_within(const Vec3& p, double radius) const;
+  // `values` (one per triangle, in the model's order) with their minima over this structure's
+  // nodes, for any_within_below.
+  TriangleMinima minima(std::vector<double> values) const;
+  // True when some triangle t with values.per_triangle[t] < below lies within `radius` of p
+  // (closed, as any_within); `values` from this object's minima().
+  bool any_within_below(const Vec3& p, double radius, const TriangleMinima& values, double below) const;
   // The region containing p (nearest() without the rest).
   int32_t region_of(const Vec3& p) const { return nearest(p).region; }
 

@@ -362,16 +362,25 @@ struct BoundaryDistance::Impl {
                                                       : search_octree(p, pair);
   }
 
-  bool within_leaf(const Vec3& p, double r2, const int32_t* b, const int32_t* e) const {
+  // The any_within searches take two filters: `node_ok(node)` (false: no triangle below the
+  // node counts) and `triangle_ok(t)`; without them every triangle counts.
+  static constexpr auto kEvery = [](int32_t) { return true; };
+
+  template <class TriangleOk>
+  bool within_leaf(const Vec3& p, double r2, const int32_t* b, const int32_t* e,
+                   const TriangleOk& triangle_ok) const {
     for (; b != e; ++b) {
+      if (!triangle_ok(*b)) continue;
       const auto& v = corners[*b];
       if (closest_point_on_triangle(p, v[0], v[1], v[2]).squared_distance <= r2) return true;
     }
     return false;
   }
 
-  bool any_within_octree(const Vec3& p, double radius) const {
-    if (nodes.empty() || nodes[0].pairs == 0) return false;
+  template <class NodeOk, class TriangleOk>
+  bool any_within_octree(const Vec3& p, double radius, const NodeOk& node_ok,
+                         const TriangleOk& triangle_ok) const {
+    if (nodes.empty() || nodes[0].pairs == 0 || !node_ok(0)) return false;
     const double r2 = radius * radius;
     struct Entry {
       int32_t node;
@@ -390,11 +399,11 @@ struct BoundaryDistance::Impl {
       // Every triangle listed below meets the box: if all of the box is within the radius,
       // so is that triangle (1e-6 margin for the inflated overlap test).
       const double far = std::sqrt(farthest_squared(p, lo, hi)) + 1e-6 * e.h;
-      if (far <= radius) return true;
+      if (far <= radius) return true;  // node_ok: some triangle below counts
       const OctNode& node = nodes[e.node];
       if (node.first_child < 0) {
-        if (within_leaf(p, r2, leaf_triangles.data() + node.begin,
-                        leaf_triangles.data() + node.end)) {
+        if (within_leaf(p, r2, leaf_triangles.data() + node.begin, leaf_triangles.data() + node.end,
+                        triangle_ok)) {
           return true;
         }
         continue;
@@ -402,7 +411,7 @@ struct BoundaryDistance::Impl {
       const double q = 0.5 * e.h;
       for (int o = 7; o >= 0; --o) {
         const int32_t child = node.first_child + o;
-        if (nodes[child].pairs == 0) continue;
+        if (nodes[child].pairs == 0 || !node_ok(child)) continue;
         stack[top++] = {child,
                         {e.c.x + ((o & 1) ? q : -q), e.c.y + ((o & 2) ? q : -q),
                          e.c.z + ((o & 4) ? q : -q)},
@@ -412,18 +421,21 @@ struct BoundaryDistance::Impl {
     return false;
   }
 
-  bool any_within_bvh(const Vec3& p, double radius) const {
+  template <class NodeOk, class TriangleOk>
+  bool any_within_bvh(const Vec3& p, double radius, const NodeOk& node_ok,
+                      const TriangleOk& triangle_ok) const {
     if (bvh.nodes.empty()) return false;
     const double r2 = radius * radius;
     int32_t stack[128];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
-      const auto& node = bvh.nodes[stack[--top]];
-      if (node.box.squared_distance(p) > r2) continue;
+      const int32_t index = stack[--top];
+      const auto& node = bvh.nodes[static_cast<std::size_t>(index)];
+      if (!node_ok(index) || node.box.squared_distance(p) > r2) continue;
       if (farthest_squared(p, node.box.min, node.box.max) <= r2) return true;
       if (node.first_child < 0) {
-        if (within_leaf(p, r2, bvh.order.data() + node.begin, bvh.order.data() + node.end)) {
+        if (within_leaf(p, r2, bvh.order.data() + node.begin, bvh.order.data() + node.end, triangle_ok)) {
           return true;
         }
         continue;
@@ -584,8 +596,56 @@ NearestResult BoundaryDistance::nearest_between(const Vec3& p, int32_t a, int32_
 
 bool BoundaryDistance::any_within(const Vec3& p, double radius) const {
   if (!(radius >= 0.0)) return false;
-  return impl_->params.structure == DistanceStructure::bvh ? impl_->any_within_bvh(p, radius)
-                                                           : impl_->any_within_octree(p, radius);
+  return impl_->params.structure == DistanceStructure::bvh
+             ? impl_->any_within_bvh(p, radius, Impl::kEvery, Impl::kEvery)
+             : impl_->any_within_octree(p, radius, Impl::kEvery, Impl::kEvery);
+}
+
+TriangleMinima BoundaryDistance::minima(std::vector<double> values) const {
+  const Impl& m = *impl_;
+  if (values.size() != m.triangles.size())
+    throw std::invalid_argument("minima: " + std::to_string(values.size()) + " values for " +
+                                std::to_string(m.triangles.size()) + " triangles");
+  TriangleMinima out;
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  if (m.params.structure == DistanceStructure::bvh) {
+    out.per_node.assign(m.bvh.nodes.size(), kNone);
+    for (std::size_t k = 0; k < m.bvh.nodes.size(); ++k) {  // a node's range covers its subtree
+      const auto& node = m.bvh.nodes[k];
+      for (int32_t i = node.begin; i < node.end; ++i)
+        out.per_node[k] = std::min(
+            out.per_node[k], values[static_cast<std::size_t>(m.bvh.order[static_cast<std::size_t>(i)])]);
+    }
+  } else {
+    out.per_node.assign(m.nodes.size(), kNone);
+    const auto fill = [&](const auto& self, int32_t k) -> double {
+      const OctNode& node = m.nodes[static_cast<std::size_t>(k)];
+      double low = kNone;
+      if (node.first_child < 0) {
+        for (int32_t i = node.begin; i < node.end; ++i)
+          low =
+              std::min(low, values[static_cast<std::size_t>(m.leaf_triangles[static_cast<std::size_t>(i)])]);
+      } else {
+        for (int o = 0; o < 8; ++o) low = std::min(low, self(self, node.first_child + o));
+      }
+      return out.per_node[static_cast<std::size_t>(k)] = low;
+    };
+    if (!m.nodes.empty()) fill(fill, 0);
+  }
+  out.per_triangle = std::move(values);
+  return out;
+}
+
+bool BoundaryDistance::any_within_below(const Vec3& p, double radius, const TriangleMinima& values,
+                                        double below) const {
+  if (!(radius >= 0.0)) return false;
+  const auto node_ok = [&](int32_t k) { return values.per_node[static_cast<std::size_t>(k)] < below; };
+  const auto triangle_ok = [&](int32_t t) {
+    return values.per_triangle[static_cast<std::size_t>(t)] < below;
+  };
+  return impl_->params.structure == DistanceStructure::bvh
+             ? impl_->any_within_bvh(p, radius, node_ok, triangle_ok)
+             : impl_->any_within_octree(p, radius, node_ok, triangle_ok);
 }
 
 const WindingNumbers& BoundaryDistance::winding_numbers() const {

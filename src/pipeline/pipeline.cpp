@@ -414,6 +414,14 @@ class PipelineRun {
       medial_radius_ = inner_medial_radius(model_, *distance_, feature_params);
       const std::vector<double> outer = outer_medial_radius(model_, *distance_, feature_params);
       for (std::size_t v = 0; v < medial_radius_.size(); ++v) medial_radius_[v] = std::min(medial_radius_[v], outer[v]);
+      // Per triangle, the least of its corners' radii: its half thickness.
+      std::vector<double> half_thickness(model_.triangles.size());
+      for (std::size_t t = 0; t < half_thickness.size(); ++t) {
+        half_thickness[t] = medial_radius_[static_cast<std::size_t>(model_.triangles[t][0])];
+        for (const int32_t v : model_.triangles[t])
+          half_thickness[t] = std::min(half_thickness[t], medial_radius_[static_cast<std::size_t>(v)]);
+      }
+      half_thickness_ = distance_->minima(std::move(half_thickness));
     }
     stats_.feature_max_level = stats_.max_level + std::max(0, options_.feature_levels);
     grid_params_.max_level = stats_.feature_max_level;
@@ -481,21 +489,24 @@ class PipelineRun {
     {
       const StageClock clock(stats_, "grid");
       const BmtCriterion criterion = [&](const Vec3& centroid, double radius) {
-        if (!distance_->any_within(centroid, radius)) return false;
         // The paper's criterion down to the finest level (per triangle with a sizing, and
         // there only where the input is not flat enough for the tolerance).
         if (sizing_) {
+          if (!distance_->any_within(centroid, radius)) return false;
           const double edge = radius / (1.0 + 1e-9);
           if (sizing_->required_within(centroid, radius, edge)) return true;
-          if (sizing_->finer_within(centroid, radius, edge)) return flat_enough_memo(centroid, radius, fresh_decisions);
+          if (sizing_->finer_within(centroid, radius, edge))
+            return flat_enough_memo(centroid, radius, fresh_decisions);
         } else if (radius > finest_edge * (1.0 + 1e-9)) {
-          return true;
+          return distance_->any_within(centroid, radius);
         }
-        if (medial_radius_.empty()) return false;
-        const Triangle& nearest = model_.triangles[static_cast<std::size_t>(distance_->nearest(centroid).triangle)];
-        double half_thickness = medial_radius_[static_cast<std::size_t>(nearest[0])];
-        for (const int32_t v : nearest) half_thickness = std::min(half_thickness, medial_radius_[static_cast<std::size_t>(v)]);
-        return radius > half_thickness;
+        // Thin parts: split where the nearest triangle is thinner than the radius. That one lies
+        // within the radius, so where no thinner triangle does (nor, then, any triangle at all:
+        // the test above is not needed) the answer is no, mostly without a search below the root.
+        if (medial_radius_.empty() || !distance_->any_within_below(centroid, radius, half_thickness_, radius))
+          return false;
+        const int32_t nearest = distance_->closest(centroid).triangle;
+        return radius > half_thickness_.per_triangle[static_cast<std::size_t>(nearest)];
       };
       // Without a sizing and without thin parts the criterion at a finer level asks for at
       // least what it asked at a coarser one: the grid of the level before is refined further
@@ -905,6 +916,7 @@ class PipelineRun {
   int lattice_level_ = 0;    // the deepest level the grid's lattice must hold
   std::optional<BmtGrid> grid_;  // the hierarchy, kept between levels
   std::vector<double> medial_radius_;
+  TriangleMinima half_thickness_;         // thin parts: per triangle, the least medial radius of its corners
   std::optional<BoundarySizing> sizing_;  // MeshOptions::sizing.tolerance or region_edges
   std::vector<DeviationDecision> deviation_memo_;  // sorted by key (flat_enough_memo)
   int deepest_region_level_ = 0;          // the level of the finest region edge (0: none)

@@ -132,10 +132,39 @@ TEST_P(Models, QueriesMatchBruteForce) {
       }
     }
   }
+  // any_within_below: random values per triangle; every 8th point asks below one of four
+  // thresholds, against the nearest of the triangles below it.
+  std::vector<double> values(m.triangles.size());
+  {
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (double& v : values) v = unit(random);
+  }
+  const auto threshold = [](std::size_t i) { return 0.2 * static_cast<double>(1 + (i / 8) % 4); };
+  std::vector<Brute> brute_below(pts.size());
+  for (std::size_t i = 0; i < pts.size(); i += 8) {
+    std::vector<int32_t> below;
+    for (std::size_t t = 0; t < values.size(); ++t)
+      if (values[t] < threshold(i)) below.push_back(static_cast<int32_t>(t));
+    brute_below[i] = brute_nearest(m, pts[i], &below);
+  }
   for (const auto structure : {DistanceStructure::octree, DistanceStructure::bvh}) {
     DistanceParams params;
     params.structure = structure;
     const BoundaryDistance d(m, params);
+    const TriangleMinima minima = d.minima(values);
+    for (std::size_t i = 0; i < pts.size(); i += 8) {
+      const double bd = std::sqrt(brute_below[i].d2), below = threshold(i);
+      const double radius = 0.05 * diag * static_cast<double>(i % 7);
+      EXPECT_EQ(d.any_within_below(pts[i], radius, minima, below), brute_below[i].d2 <= radius * radius) << i;
+      EXPECT_TRUE(d.any_within_below(pts[i], bd * (1 + 1e-9), minima, below)) << GetParam().name << " " << i;
+      if (bd > 0) {
+        EXPECT_FALSE(d.any_within_below(pts[i], bd * (1 - 1e-9), minima, below))
+            << GetParam().name << " " << i;
+      }
+      EXPECT_FALSE(d.any_within_below(pts[i], 2.0 * diag, minima, 0.0));  // no value below 0
+    }
+    EXPECT_THROW(d.minima(std::vector<double>(values.size() + 1)), std::invalid_argument);
     int region_checked = 0;
     int region_wrong = 0;
     int ambiguous = 0;
