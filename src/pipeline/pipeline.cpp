@@ -607,9 +607,14 @@ class PipelineRun {
     if (regions.front() < 0 || regions.back() > 63)
       throw InvalidInput(fmt::format("{}: region ids must lie in [0, 63] for several regions (found {})",
                                      model_.source, regions.front() < 0 ? regions.front() : regions.back()));
+    // Distances to each region's boundary, no side: closest points only (no pseudo-normals or
+    // winding numbers to build).
+    DistanceParams distance_only;
+    distance_only.sides = false;
     for (const int32_t id : regions) {
       if (static_cast<std::size_t>(id) >= region_distance.size()) region_distance.resize(static_cast<std::size_t>(id) + 1);
-      region_distance[static_cast<std::size_t>(id)] = std::make_unique<BoundaryDistance>(region_boundary(model_, id));
+      region_distance[static_cast<std::size_t>(id)] =
+          std::make_unique<BoundaryDistance>(region_boundary(model_, id), distance_only);
     }
     const RegionSampleFn sample = [&](const Vec3& p) {
       const NearestResult r = distance_->nearest(p);
@@ -618,7 +623,7 @@ class PipelineRun {
     const RegionBoundaryDistanceFn to_region = [&](const Vec3& p, int32_t r) {
       const auto slot = static_cast<std::size_t>(r);
       if (r <= 0 || slot >= region_distance.size() || !region_distance[slot]) return std::numeric_limits<double>::infinity();
-      return region_distance[slot]->nearest(p).distance;
+      return region_distance[slot]->closest(p).distance;
     };
     RegionLabels labels = label_regions(dmesh, sample, to_region, options_.dmesh);
     report(progress_, stage_name("regions"), 1.0);
