@@ -201,14 +201,14 @@ class RegionTargets {
     for (const RegionMask pair : pairs_) {
       if ((pair & ~mask) != 0) continue;
       const int32_t a = std::countr_zero(pair), b = 63 - std::countl_zero(pair);
-      const NearestResult r = distance_.nearest_between(p, a, b);
+      const NearestResult r = distance_.closest_between(p, a, b);  // no side needed
       if (r.distance < best.signed_distance) {
         best = {r.closest, r.distance, true};
         triangle = r.triangle;
       }
     }
     if (!std::isfinite(best.signed_distance)) {
-      const NearestResult r = distance_.nearest(p);
+      const NearestResult r = distance_.closest(p);
       best = {r.closest, r.distance, true};
       triangle = r.triangle;
     }
