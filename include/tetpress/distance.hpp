@@ -123,16 +123,19 @@ class BoundaryDistance {
   BoundaryDistance(BoundaryDistance&&) noexcept;
   BoundaryDistance& operator=(BoundaryDistance&&) noexcept;
 
-  // The nearest point on any triangle, and the region containing p.
-  NearestResult nearest(const Vec3& p) const;
+  // The nearest point on any triangle, and the region containing p. `hint`: a triangle that is
+  // likely near (e.g. the last answer for a point close by) or -1; the answer is the same
+  // with any hint (the least distance, then the least index), found sooner with a good one.
+  NearestResult nearest(const Vec3& p, int32_t hint = -1) const;
   // nearest() and nearest_between() without the side: region is -1. For callers that need
   // only the closest point (projections), which the side test would cost several times over.
-  NearestResult closest(const Vec3& p) const;
+  NearestResult closest(const Vec3& p, int32_t hint = -1) const;
   // nearest() without the winding numbers: region -1 where the pseudo-normals leave it ambiguous.
-  NearestResult nearest_by_pseudo_normals(const Vec3& p) const;
-  NearestResult closest_between(const Vec3& p, int32_t a, int32_t b) const;
-  // The nearest point on the triangles whose unordered region pair is {a, b}.
-  NearestResult nearest_between(const Vec3& p, int32_t a, int32_t b) const;
+  NearestResult nearest_by_pseudo_normals(const Vec3& p, int32_t hint = -1) const;
+  NearestResult closest_between(const Vec3& p, int32_t a, int32_t b, int32_t hint = -1) const;
+  // The nearest point on the triangles whose unordered region pair is {a, b} (`hint` as for
+  // nearest(): a triangle of another pair is no hint).
+  NearestResult nearest_between(const Vec3& p, int32_t a, int32_t b, int32_t hint = -1) const;
   // True when some triangle lies within `radius` of p (closed: distance <= radius).
   bool any_within(const Vec3& p, double radius) const;
   // `values` (one per triangle, in the model's order) with their minima over this structure's

@@ -261,9 +261,20 @@ struct BoundaryDistance::Impl {
     }
   }
 
-  // Branch and bound; pair < 0: every triangle, else only triangles of that pair.
-  Candidate search_octree(const Vec3& p, int32_t pair) const {
+  // The search's first candidate: triangle `hint` where it is one (of the pair). The result
+  // does not depend on it (the least (distance, index) over all triangles either way); a
+  // near one prunes the search sooner.
+  Candidate seed(const Vec3& p, int32_t pair, int32_t hint) const {
     Candidate best;
+    if (hint >= 0 && static_cast<std::size_t>(hint) < corners.size() &&
+        (pair < 0 || triangle_pair[hint] == pair))
+      test_leaf_triangle(p, hint, best);
+    return best;
+  }
+
+  // Branch and bound; pair < 0: every triangle, else only triangles of that pair.
+  Candidate search_octree(const Vec3& p, int32_t pair, int32_t hint) const {
+    Candidate best = seed(p, pair, hint);
     if (nodes.empty()) return best;
     const uint64_t want = pair < 0 ? ~uint64_t{0} : pair_bit(pair);
     if ((nodes[0].pairs & want) == 0) return best;
@@ -317,8 +328,8 @@ struct BoundaryDistance::Impl {
     return best;
   }
 
-  Candidate search_bvh(const Vec3& p, int32_t pair) const {
-    Candidate best;
+  Candidate search_bvh(const Vec3& p, int32_t pair, int32_t hint) const {
+    Candidate best = seed(p, pair, hint);
     if (bvh.nodes.empty()) return best;
     const uint64_t want = pair < 0 ? ~uint64_t{0} : pair_bit(pair);
     struct Entry {
@@ -357,9 +368,9 @@ struct BoundaryDistance::Impl {
     return best;
   }
 
-  Candidate search(const Vec3& p, int32_t pair) const {
-    return params.structure == DistanceStructure::bvh ? search_bvh(p, pair)
-                                                      : search_octree(p, pair);
+  Candidate search(const Vec3& p, int32_t pair, int32_t hint = -1) const {
+    return params.structure == DistanceStructure::bvh ? search_bvh(p, pair, hint)
+                                                      : search_octree(p, pair, hint);
   }
 
   // The any_within searches take two filters: `node_ok(node)` (false: no triangle below the
@@ -516,8 +527,8 @@ BoundaryDistance::~BoundaryDistance() = default;
 BoundaryDistance::BoundaryDistance(BoundaryDistance&&) noexcept = default;
 BoundaryDistance& BoundaryDistance::operator=(BoundaryDistance&&) noexcept = default;
 
-NearestResult BoundaryDistance::nearest(const Vec3& p) const {
-  NearestResult out = nearest_by_pseudo_normals(p);
+NearestResult BoundaryDistance::nearest(const Vec3& p, int32_t hint) const {
+  NearestResult out = nearest_by_pseudo_normals(p, hint);
   if (out.triangle < 0) {
     out.region = 0;
   } else if (out.region < 0) {
@@ -527,10 +538,10 @@ NearestResult BoundaryDistance::nearest(const Vec3& p) const {
   return out;
 }
 
-NearestResult BoundaryDistance::nearest_by_pseudo_normals(const Vec3& p) const {
+NearestResult BoundaryDistance::nearest_by_pseudo_normals(const Vec3& p, int32_t hint) const {
   const Impl& m = *impl_;
   m.require_sides("nearest");
-  const Candidate c = m.search(p, -1);
+  const Candidate c = m.search(p, -1, hint);
   NearestResult out;
   out.distance = c.triangle < 0 ? inf : std::sqrt(c.d2);
   out.closest = c.r.closest;
@@ -540,8 +551,8 @@ NearestResult BoundaryDistance::nearest_by_pseudo_normals(const Vec3& p) const {
   return out;
 }
 
-NearestResult BoundaryDistance::closest(const Vec3& p) const {
-  const Candidate c = impl_->search(p, -1);
+NearestResult BoundaryDistance::closest(const Vec3& p, int32_t hint) const {
+  const Candidate c = impl_->search(p, -1, hint);
   NearestResult out;
   out.distance = c.triangle < 0 ? inf : std::sqrt(c.d2);
   out.closest = c.r.closest;
@@ -560,14 +571,14 @@ int32_t pair_index(const std::vector<std::pair<int32_t, int32_t>>& pairs, int32_
 }
 }  // namespace
 
-NearestResult BoundaryDistance::closest_between(const Vec3& p, int32_t a, int32_t b) const {
+NearestResult BoundaryDistance::closest_between(const Vec3& p, int32_t a, int32_t b, int32_t hint) const {
   const Impl& m = *impl_;
   NearestResult out;
   out.distance = inf;
   out.region = -1;
   const int32_t pair = pair_index(m.pairs, a, b);
   if (pair < 0) return out;
-  const Candidate c = m.search(p, pair);
+  const Candidate c = m.search(p, pair, hint);
   if (c.triangle < 0) return out;
   out.distance = std::sqrt(c.d2);
   out.closest = c.r.closest;
@@ -576,7 +587,7 @@ NearestResult BoundaryDistance::closest_between(const Vec3& p, int32_t a, int32_
   return out;
 }
 
-NearestResult BoundaryDistance::nearest_between(const Vec3& p, int32_t a, int32_t b) const {
+NearestResult BoundaryDistance::nearest_between(const Vec3& p, int32_t a, int32_t b, int32_t hint) const {
   const Impl& m = *impl_;
   m.require_sides("nearest_between");
   NearestResult out;
@@ -584,7 +595,7 @@ NearestResult BoundaryDistance::nearest_between(const Vec3& p, int32_t a, int32_
   out.region = -1;
   const int32_t pair = pair_index(m.pairs, a, b);
   if (pair < 0) return out;
-  const Candidate c = m.search(p, pair);
+  const Candidate c = m.search(p, pair, hint);
   if (c.triangle < 0) return out;
   out.distance = std::sqrt(c.d2);
   out.closest = c.r.closest;

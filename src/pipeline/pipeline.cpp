@@ -3,6 +3,7 @@
 #include "tetpress/pipeline.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -126,7 +127,11 @@ std::vector<int32_t> region_ids(const BoundaryModel& model) {
 class RegionTargets {
  public:
   RegionTargets(const BoundaryModel& model, const BoundaryDistance& distance, std::vector<uint64_t> labels)
-      : model_(model), distance_(distance), junctions_(model), labels_(std::move(labels)) {
+      : model_(model),
+        distance_(distance),
+        junctions_(model),
+        labels_(std::move(labels)),
+        hint_(labels_.size(), -1) {
     for (const RegionPair& pair : model.triangle_regions) {
       if (pair.from < 0 || pair.from >= 64 || pair.to < 0 || pair.to >= 64) continue;
       pairs_.push_back(region_bit(pair.from) | region_bit(pair.to));
@@ -173,12 +178,18 @@ class RegionTargets {
     const uint64_t mask = labels_[static_cast<std::size_t>(vertex)];
     if (std::popcount(mask) == 2 && has_pair(mask)) {
       const int32_t a = std::countr_zero(mask), b = 63 - std::countl_zero(mask);
+      // The vertex's last interface triangle starts the search (the answer does not depend on
+      // it; relaxed atomics: the improvement may ask for one vertex from two threads).
+      std::atomic_ref<int32_t> last(hint_[static_cast<std::size_t>(vertex)]);
+      const int32_t hint = last.load(std::memory_order_relaxed);
       if (direction != nullptr) {  // a projection: no side needed
-        const NearestResult r = distance_.closest_between(p, a, b);
+        const NearestResult r = distance_.closest_between(p, a, b, hint);
+        last.store(r.triangle, std::memory_order_relaxed);
         *direction = triangle_normal(r.triangle);
         return {r.closest, r.distance, false};
       }
-      const NearestResult r = distance_.nearest_between(p, a, b);
+      const NearestResult r = distance_.nearest_between(p, a, b, hint);
+      last.store(r.triangle, std::memory_order_relaxed);
       return {r.closest, r.region == b ? -r.distance : r.distance, false};
     }
     if (has_junction_point(mask)) {  // four or more labels where four or more regions meet
@@ -235,6 +246,7 @@ class RegionTargets {
   const BoundaryDistance& distance_;
   JunctionCurves junctions_;
   std::vector<uint64_t> labels_;
+  mutable std::vector<int32_t> hint_;  // per vertex, the triangle of its last interface answer
   std::vector<RegionMask> pairs_;  // the region pairs of the input triangles, sorted
 };
 
@@ -570,7 +582,11 @@ class PipelineRun {
   }
   double hull_signed_distance(const Vec3& p) const {
     if (solid_) return solid_->target(p).signed_distance;
-    const NearestResult nearest = hull_distance_->nearest(p);
+    // Each thread's last nearest triangle starts its next search (the d-mesh asks in vertex
+    // order, neighbours mostly close together).
+    int32_t& hint = hull_hint_.local();
+    const NearestResult nearest = hull_distance_->nearest(p, hint);
+    hint = nearest.triangle;
     return nearest.region != 0 ? -nearest.distance : nearest.distance;
   }
 
@@ -650,12 +666,16 @@ class PipelineRun {
     report(progress_, stage_name("compress"), 0.0);
     {
       const StageClock clock(stats_, "compress");
-      BoundaryQueryFn boundary = [&](int32_t, const Vec3& p) {
+      // Per vertex, the triangle of its last answer starts its next search.
+      std::vector<int32_t> last_triangle(result_.mesh.vertices.size(), -1);
+      BoundaryQueryFn boundary = [&](int32_t v, const Vec3& p) {
         if (solid_) {
           const SolidTarget target = solid_->target(p);
           return BoundaryTarget{target.closest, target.signed_distance};
         }
-        const NearestResult nearest = hull_distance_->nearest(p);
+        int32_t& hint = last_triangle[static_cast<std::size_t>(v)];
+        const NearestResult nearest = hull_distance_->nearest(p, hint);
+        hint = nearest.triangle;
         return BoundaryTarget{nearest.closest, nearest.region != 0 ? -nearest.distance : nearest.distance};
       };
       if (targets_) boundary = [&](int32_t v, const Vec3& p) { return (*targets_)(v, p); };
@@ -921,6 +941,7 @@ class PipelineRun {
   int lattice_level_ = 0;    // the deepest level the grid's lattice must hold
   std::optional<BmtGrid> grid_;  // the hierarchy, kept between levels
   std::vector<double> medial_radius_;
+  mutable tbb::enumerable_thread_specific<int32_t> hull_hint_{-1};  // hull_signed_distance's per thread
   TriangleMinima half_thickness_;         // thin parts: per triangle, the least medial radius of its corners
   std::optional<BoundarySizing> sizing_;  // MeshOptions::sizing.tolerance or region_edges
   std::vector<DeviationDecision> deviation_memo_;  // sorted by key (flat_enough_memo)

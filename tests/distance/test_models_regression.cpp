@@ -153,6 +153,7 @@ TEST_P(Models, QueriesMatchBruteForce) {
     params.structure = structure;
     const BoundaryDistance d(m, params);
     const TriangleMinima minima = d.minima(values);
+    int32_t last_triangle = -1;
     for (std::size_t i = 0; i < pts.size(); i += 8) {
       const double bd = std::sqrt(brute_below[i].d2), below = threshold(i);
       const double radius = 0.05 * diag * static_cast<double>(i % 7);
@@ -174,6 +175,20 @@ TEST_P(Models, QueriesMatchBruteForce) {
       const double bd = std::sqrt(b.d2);
       const NearestResult r = d.nearest(p);
       ASSERT_NEAR(r.distance, bd, 1e-12 * bd + 1e-300) << GetParam().name << " point " << i;
+      // A hint (any triangle, the last point's, or none that exists) changes nothing.
+      const auto ntri = static_cast<int32_t>(m.triangles.size());
+      for (const int32_t hint :
+           {static_cast<int32_t>((i * 7919) % m.triangles.size()), last_triangle, ntri}) {
+        const NearestResult h = d.nearest(p, hint);
+        EXPECT_EQ(h.triangle, r.triangle) << i;
+        EXPECT_EQ(h.distance, r.distance);
+        EXPECT_EQ(h.closest, r.closest);
+        EXPECT_EQ(h.region, r.region);
+        const NearestResult c = d.closest(p, hint);
+        EXPECT_EQ(c.triangle, r.triangle);
+        EXPECT_EQ(c.distance, r.distance);
+      }
+      last_triangle = r.triangle;
       EXPECT_NEAR(norm(r.closest - p), r.distance, 1e-12 * diag);
       ambiguous += r.region_from_winding ? 1 : 0;
       if (exact_region[i] >= 0) {
@@ -191,6 +206,14 @@ TEST_P(Models, QueriesMatchBruteForce) {
           const Brute bp = brute_nearest(m, p, &tris);
           const NearestResult rp = d.nearest_between(p, pr.second, pr.first);
           ASSERT_NEAR(rp.distance, std::sqrt(bp.d2), 1e-12 * std::sqrt(bp.d2) + 1e-300);
+          // Hints of the pair, of any pair, or none: the same answer.
+          for (const int32_t hint : {tris[(i * 31) % tris.size()], r.triangle, -1}) {
+            const NearestResult hp = d.nearest_between(p, pr.second, pr.first, hint);
+            EXPECT_EQ(hp.triangle, rp.triangle);
+            EXPECT_EQ(hp.closest, rp.closest);
+            EXPECT_EQ(hp.region, rp.region);
+            EXPECT_EQ(d.closest_between(p, pr.first, pr.second, hint).triangle, rp.triangle);
+          }
           if (std::sqrt(bp.d2) > 1e-9 * diag) {
             // -1: p lies in the plane of an open interface's boundary edge, beyond it.
             EXPECT_TRUE(rp.region == pr.first || rp.region == pr.second ||
