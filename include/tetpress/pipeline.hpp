@@ -60,10 +60,10 @@ struct MeshOptions {
   // vertices (CompressParams::stall_steps; 0: as `compress` says); the vertices still on their
   // way are placed by the improvement stage. One region: 10 steps. The last ~60% of the steps
   // brought 0.02% of the arrivals (spot -e 0.5%: 75,005 -> 75,022 of 75,764 after step 30 of
-  // 75), and stopping there leaves the improved angles as they were (the mean change of the min
-  // dihedral over 12 runs of 4 models was +0.05 deg) and the compression 15-65% shorter
-  // (spot -e 0.5% 4.9 -> 3.0 s, cheburashka -e 0.5% 8.1 -> 3.1 s). Several regions: 20 (10
-  // cost angles there: boxes_sphere -l 12 22.7 -> 21.3 deg).
+  // 75), and stopping there leaves the improved angles as they were (over 32 runs of 6 models,
+  // levels 10-17 and -e 0.5%, the min dihedral moved by +0.04 deg on average, -0.61..+0.92)
+  // and the compression 15-65% shorter (spot -e 0.5% 4.9 -> 3.0 s, cheburashka -e 0.5% 8.1
+  // -> 3.1 s). Several regions: 20 (10 cost angles there: boxes_sphere -l 12 22.7 -> 21.3 deg).
   int one_region_stall_steps = 10;
   int multi_region_stall_steps = 20;
   // An open or self-intersecting model: the solid it evidently encloses comes from its winding
