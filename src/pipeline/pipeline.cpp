@@ -3,7 +3,6 @@
 #include "tetpress/pipeline.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -127,11 +126,7 @@ std::vector<int32_t> region_ids(const BoundaryModel& model) {
 class RegionTargets {
  public:
   RegionTargets(const BoundaryModel& model, const BoundaryDistance& distance, std::vector<uint64_t> labels)
-      : model_(model),
-        distance_(distance),
-        junctions_(model),
-        labels_(std::move(labels)),
-        hint_(labels_.size(), -1) {
+      : model_(model), distance_(distance), junctions_(model), labels_(std::move(labels)) {
     for (const RegionPair& pair : model.triangle_regions) {
       if (pair.from < 0 || pair.from >= 64 || pair.to < 0 || pair.to >= 64) continue;
       pairs_.push_back(region_bit(pair.from) | region_bit(pair.to));
@@ -178,18 +173,12 @@ class RegionTargets {
     const uint64_t mask = labels_[static_cast<std::size_t>(vertex)];
     if (std::popcount(mask) == 2 && has_pair(mask)) {
       const int32_t a = std::countr_zero(mask), b = 63 - std::countl_zero(mask);
-      // The vertex's last interface triangle starts the search (the answer does not depend on
-      // it; relaxed atomics: the improvement may ask for one vertex from two threads).
-      std::atomic_ref<int32_t> last(hint_[static_cast<std::size_t>(vertex)]);
-      const int32_t hint = last.load(std::memory_order_relaxed);
       if (direction != nullptr) {  // a projection: no side needed
-        const NearestResult r = distance_.closest_between(p, a, b, hint);
-        last.store(r.triangle, std::memory_order_relaxed);
+        const NearestResult r = distance_.closest_between(p, a, b);
         *direction = triangle_normal(r.triangle);
         return {r.closest, r.distance, false};
       }
-      const NearestResult r = distance_.nearest_between(p, a, b, hint);
-      last.store(r.triangle, std::memory_order_relaxed);
+      const NearestResult r = distance_.nearest_between(p, a, b);
       return {r.closest, r.region == b ? -r.distance : r.distance, false};
     }
     if (has_junction_point(mask)) {  // four or more labels where four or more regions meet
@@ -246,7 +235,6 @@ class RegionTargets {
   const BoundaryDistance& distance_;
   JunctionCurves junctions_;
   std::vector<uint64_t> labels_;
-  mutable std::vector<int32_t> hint_;  // per vertex, the triangle of its last interface answer
   std::vector<RegionMask> pairs_;  // the region pairs of the input triangles, sorted
 };
 
@@ -423,15 +411,15 @@ class PipelineRun {
       FeatureSizeParams feature_params;
       feature_params.max_radius_fraction = std::min(0.5, 2.0 * largest_finest_edge / box_.diagonal());
       // Thin parts (inner radius) and narrow gaps or pockets (outer radius) alike.
-      medial_radius_ = inner_medial_radius(model_, *distance_, feature_params);
+      std::vector<double> medial_radius = inner_medial_radius(model_, *distance_, feature_params);
       const std::vector<double> outer = outer_medial_radius(model_, *distance_, feature_params);
-      for (std::size_t v = 0; v < medial_radius_.size(); ++v) medial_radius_[v] = std::min(medial_radius_[v], outer[v]);
+      for (std::size_t v = 0; v < medial_radius.size(); ++v) medial_radius[v] = std::min(medial_radius[v], outer[v]);
       // Per triangle, the least of its corners' radii: its half thickness.
       std::vector<double> half_thickness(model_.triangles.size());
       for (std::size_t t = 0; t < half_thickness.size(); ++t) {
-        half_thickness[t] = medial_radius_[static_cast<std::size_t>(model_.triangles[t][0])];
+        half_thickness[t] = medial_radius[static_cast<std::size_t>(model_.triangles[t][0])];
         for (const int32_t v : model_.triangles[t])
-          half_thickness[t] = std::min(half_thickness[t], medial_radius_[static_cast<std::size_t>(v)]);
+          half_thickness[t] = std::min(half_thickness[t], medial_radius[static_cast<std::size_t>(v)]);
       }
       half_thickness_ = distance_->minima(std::move(half_thickness));
     }
@@ -515,7 +503,7 @@ class PipelineRun {
         // Thin parts: split where the nearest triangle is thinner than the radius. That one lies
         // within the radius, so where no thinner triangle does (nor, then, any triangle at all:
         // the test above is not needed) the answer is no, mostly without a search below the root.
-        if (medial_radius_.empty() || !distance_->any_within_below(centroid, radius, half_thickness_, radius))
+        if (!thin_parts() || !distance_->any_within_below(centroid, radius, half_thickness_, radius))
           return false;
         const int32_t nearest = distance_->closest(centroid).triangle;
         return radius > half_thickness_.per_triangle[static_cast<std::size_t>(nearest)];
@@ -526,7 +514,7 @@ class PipelineRun {
       // per level, and so do the medial radii a little (their search starts at the level's
       // edge): spot -l 8,10 refined from level 8 was not the grid of -l 10 alone.
       const BmtProgressFn grid_progress = [&](double fraction) { report(progress_, stage_name("grid"), 0.9 * fraction); };
-      if (grid_ && !sizing_ && medial_radius_.empty()) {
+      if (grid_ && !sizing_ && !thin_parts()) {
         refine_bmt(*grid_, grid_params_, criterion, grid_progress);
       } else {
         grid_.emplace(build_bmt(box_, grid_params_, criterion, grid_progress));
@@ -535,7 +523,7 @@ class PipelineRun {
       stats_.grid_split_diamonds = static_cast<int64_t>(grid.split_count());
       result_.mesh = extract_bmt_mesh(grid);
       // Done with the hierarchy unless the next level refines it.
-      if (levels_.size() <= 1 || sizing_ || !medial_radius_.empty()) grid_.reset();
+      if (levels_.size() <= 1 || sizing_ || thin_parts()) grid_.reset();
       if (stats_.tolerance > 0.0 && options_.tolerance_passes > 1) {
         for (auto& list : fresh_decisions) deviation_memo_.insert(deviation_memo_.end(), list.begin(), list.end());
         tbb::parallel_sort(deviation_memo_.begin(), deviation_memo_.end(),
@@ -786,12 +774,10 @@ class PipelineRun {
                  s.pending_placed, s.pending, s.rounds);
     for (std::size_t r = 0; r < s.history.size(); ++r) {
       const ImproveRound& round = s.history[r];
-      spdlog::debug(
-          "improve: round {}: {} placed, {} smoothing moves, {} flips; {} tets below target, lowest q {:.2f} "
-          "deg; "
-          "{:.3f} s",
-          r + 1, round.placed, round.smoothing_moves, round.flips, round.worklist, round.min_quality,
-          round.seconds);
+      spdlog::debug("improve: round {}: {} placed, {} smoothing moves, {} flips; {} tets below target, "
+                    "lowest q {:.2f} deg; {:.3f} s",
+                    r + 1, round.placed, round.smoothing_moves, round.flips, round.worklist, round.min_quality,
+                    round.seconds);
     }
   }
 
@@ -940,8 +926,9 @@ class PipelineRun {
   std::vector<int> levels_;  // the global levels asked for, coarse to fine
   int lattice_level_ = 0;    // the deepest level the grid's lattice must hold
   std::optional<BmtGrid> grid_;  // the hierarchy, kept between levels
-  std::vector<double> medial_radius_;
   mutable tbb::enumerable_thread_specific<int32_t> hull_hint_{-1};  // hull_signed_distance's per thread
+  // Thin parts are on (MeshOptions::feature_levels): the half thicknesses were found.
+  bool thin_parts() const { return !half_thickness_.per_triangle.empty(); }
   TriangleMinima half_thickness_;         // thin parts: per triangle, the least medial radius of its corners
   std::optional<BoundarySizing> sizing_;  // MeshOptions::sizing.tolerance or region_edges
   std::vector<DeviationDecision> deviation_memo_;  // sorted by key (flat_enough_memo)
