@@ -65,23 +65,86 @@ void split_tet(const Tet& tet, const std::vector<uint64_t>& edges, const std::ar
   }
 }
 
+// n elements, growing to exactly that capacity (resize alone may double it: the midpoints are
+// few, the arrays long).
+template <class T>
+void grow_exactly(std::vector<T>& values, std::size_t n) {
+  values.reserve(n);
+  values.resize(n);
+}
+
+// The tets that are cut and their pieces, in tet order: tets[k] becomes piece_tets[first[k] ..
+// first[k + 1]) (piece_splits: the bisections each went through); every other tet t keeps one
+// piece, at t plus the pieces added before it.
+struct CutTets {
+  std::vector<std::size_t> tets;
+  std::vector<std::size_t> first{0};
+  std::vector<Tet> piece_tets;
+  std::vector<int32_t> piece_splits;
+
+  std::size_t added_before(std::size_t k) const { return first[k] - k; }  // over tets[0, k)
+  std::size_t new_count(std::size_t old_count) const { return old_count + added_before(tets.size()); }
+
+  // Every array per tet, rewritten with the pieces in place of the cut tets; piece_value(value
+  // of the cut tet, piece index) gives a piece's value.
+  template <class T, class PieceValue>
+  std::vector<T> spread(const std::vector<T>& values, const PieceValue& piece_value) const {
+    std::vector<T> out(new_count(values.size()));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size() + 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                          // The uncut run before tets[k] (after tets[k - 1]), then tets[k]'s pieces.
+                          const std::size_t begin = k == 0 ? 0 : tets[k - 1] + 1;
+                          const std::size_t end = k == tets.size() ? values.size() : tets[k];
+                          std::copy(values.begin() + static_cast<std::ptrdiff_t>(begin),
+                                    values.begin() + static_cast<std::ptrdiff_t>(end),
+                                    out.begin() + static_cast<std::ptrdiff_t>(begin + added_before(k)));
+                          if (k == tets.size()) continue;
+                          for (std::size_t p = first[k]; p < first[k + 1]; ++p)
+                            out[p + tets[k] - k] = piece_value(values[tets[k]], p);
+                        }
+                      });
+    return out;
+  }
+};
+
+CutTets cut_tets(const WorkMesh& mesh, const std::vector<uint64_t>& edges,
+                 const std::vector<uint8_t>& touched, int32_t first_new) {
+  CutTets cut;
+  cut.tets = collect_sorted<std::size_t>(mesh.tets.size(), [&](std::size_t t, std::vector<std::size_t>& out) {
+    std::array<int32_t, 6> ranks{};
+    if (split_ranks(mesh.tets[t], edges, touched, ranks) > 0) out.push_back(t);
+  });
+  std::array<int32_t, 6> ranks{};
+  Pieces pieces;
+  for (const std::size_t t : cut.tets) {
+    const int n = split_ranks(mesh.tets[t], edges, touched, ranks);
+    split_tet(mesh.tets[t], edges, ranks, n, first_new, pieces);
+    for (int p = 0; p < pieces.count; ++p) {
+      cut.piece_tets.push_back(pieces.tets[static_cast<std::size_t>(p)]);
+      cut.piece_splits.push_back(pieces.splits[static_cast<std::size_t>(p)]);
+    }
+    cut.first.push_back(cut.piece_tets.size());
+  }
+  return cut;
+}
+
 }  // namespace
 
 void bisect_edges(WorkMesh& mesh, const std::vector<uint64_t>& edges, const std::vector<uint8_t>& force,
                   const SignedDistanceFn& phi) {
   if (edges.empty()) return;
   const std::size_t nv = mesh.positions.size();
-  const std::size_t nt = mesh.tets.size();
   const std::size_t ne = edges.size();
   const int32_t first_new = static_cast<int32_t>(nv);
 
   // New vertices: midpoints, phi, forced and grid-boundary flags (both ends may be on it).
-  mesh.positions.resize(nv + ne);
-  mesh.phi.resize(nv + ne);
-  mesh.forced.resize(nv + ne);
-  mesh.grid_boundary.resize(nv + ne);
-  if (!mesh.barred.empty()) mesh.barred.resize(nv + ne, 0);
-  if (!mesh.landing.empty()) mesh.landing.resize(nv + ne);  // set by add_landing_points
+  grow_exactly(mesh.positions, nv + ne);
+  grow_exactly(mesh.phi, nv + ne);
+  grow_exactly(mesh.forced, nv + ne);
+  grow_exactly(mesh.grid_boundary, nv + ne);
+  if (!mesh.barred.empty()) grow_exactly(mesh.barred, nv + ne);
+  if (!mesh.landing.empty()) grow_exactly(mesh.landing, nv + ne);  // set by add_landing_points
   std::vector<uint8_t> touched(nv, 0);
   for (const uint64_t key : edges) {
     touched[static_cast<std::size_t>(edge_lo(key))] = 1;
@@ -97,51 +160,17 @@ void bisect_edges(WorkMesh& mesh, const std::vector<uint64_t>& edges, const std:
     mesh.grid_boundary[nv + k] = (mesh.grid_boundary[a] != 0 && mesh.grid_boundary[b] != 0) ? 1 : 0;
   });
 
-  // Pieces per tet, then their offsets, then the pieces themselves.
-  std::vector<int32_t> piece_count(nt, 1);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    std::array<int32_t, 6> ranks{};
-    Pieces pieces;
-    for (std::size_t t = r.begin(); t != r.end(); ++t) {
-      const int n = split_ranks(mesh.tets[t], edges, touched, ranks);
-      if (n == 0) continue;
-      split_tet(mesh.tets[t], edges, ranks, n, first_new, pieces);
-      piece_count[t] = pieces.count;
-    }
-  });
-  std::vector<std::size_t> offset(nt + 1, 0);
-  for (std::size_t t = 0; t < nt; ++t) offset[t + 1] = offset[t] + static_cast<std::size_t>(piece_count[t]);
-  const std::size_t total = offset[nt];
-
-  std::vector<Tet> tets(total);
-  std::vector<int32_t> region(total);
-  std::vector<std::vector<int32_t>> cell_data(mesh.cell_data.size(), std::vector<int32_t>(total));
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    std::array<int32_t, 6> ranks{};
-    Pieces pieces;
-    for (std::size_t t = r.begin(); t != r.end(); ++t) {
-      const std::size_t o = offset[t];
-      const int n = piece_count[t] == 1 ? 0 : split_ranks(mesh.tets[t], edges, touched, ranks);
-      if (n == 0) {
-        pieces.count = 1;
-        pieces.tets[0] = mesh.tets[t];
-        pieces.splits[0] = 0;
-      } else {
-        split_tet(mesh.tets[t], edges, ranks, n, first_new, pieces);
-      }
-      for (int p = 0; p < pieces.count; ++p) {
-        const std::size_t out = o + static_cast<std::size_t>(p);
-        tets[out] = pieces.tets[static_cast<std::size_t>(p)];
-        region[out] = mesh.region[t];
-        for (std::size_t d = 0; d < cell_data.size(); ++d) {
-          cell_data[d][out] = mesh.cell_data[d][t] + (d == mesh.level_slot ? pieces.splits[static_cast<std::size_t>(p)] : 0);
-        }
-      }
-    }
-  });
-  mesh.tets = std::move(tets);
-  mesh.region = std::move(region);
-  mesh.cell_data = std::move(cell_data);
+  // Each cut tet's pieces take its place (the others move up); one array at a time, so that
+  // at most one is held twice.
+  const CutTets cut = cut_tets(mesh, edges, touched, first_new);
+  mesh.tets = cut.spread(mesh.tets, [&](const Tet&, std::size_t p) { return cut.piece_tets[p]; });
+  mesh.region = cut.spread(mesh.region, [](int32_t label, std::size_t) { return label; });
+  for (std::size_t d = 0; d < mesh.cell_data.size(); ++d) {
+    const bool level = d == mesh.level_slot;
+    mesh.cell_data[d] = cut.spread(mesh.cell_data[d], [&](int32_t value, std::size_t p) {
+      return value + (level ? cut.piece_splits[p] : 0);
+    });
+  }
 }
 
 }  // namespace tetpress::dmesh_detail
