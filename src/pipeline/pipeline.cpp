@@ -587,7 +587,18 @@ class PipelineRun {
       DMeshParams params = options_.dmesh;
       params.grid_is_box = true;  // a BMT grid over its box
       params.progress = [&](double fraction) { report(progress_, stage_name("dmesh"), 0.95 * fraction); };
-      if (solid_) params.landing = [&](const Vec3& p) { return solid_->target(p).closest; };
+      // The landing points are where the compression's boundary queries put a vertex: the
+      // closest point, one search without the side (not six signed distances for a gradient).
+      if (solid_) {
+        params.landing = [&](const Vec3& p) { return solid_->target(p).closest; };
+      } else {
+        params.landing = [&](const Vec3& p) {
+          int32_t& hint = hull_hint_.local();
+          const NearestResult nearest = hull_distance_->closest(p, hint);
+          hint = nearest.triangle;
+          return nearest.closest;
+        };
+      }
       dmesh = build_dmesh(std::move(result_.mesh), signed_distance, params);  // the grid is done with
     }
     if (dmesh.mesh.tets.empty())
