@@ -11,6 +11,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "improve/grow.hpp"
+
 namespace tetpress::improve_detail {
 namespace {
 
@@ -91,9 +93,9 @@ double Schedule::quality_of_slot(int32_t t) const {
 }
 
 void Schedule::refresh(int32_t t) {
-  if (at(t) >= quality_.size()) quality_.resize(topology_.slot_count(), kInvalidQuality);
-  if (at(t) >= tet_tried_.size()) tet_tried_.resize(topology_.slot_count(), 0);
-  if (at(t) >= contraction_tried_.size()) contraction_tried_.resize(topology_.slot_count(), 0);
+  if (at(t) >= quality_.size()) grow_to(quality_, topology_.slot_count(), kInvalidQuality);
+  if (at(t) >= tet_tried_.size()) grow_to(tet_tried_, topology_.slot_count(), uint64_t{0});
+  if (at(t) >= contraction_tried_.size()) grow_to(contraction_tried_, topology_.slot_count(), uint64_t{0});
   quality_[at(t)] = quality_of_slot(t);
 }
 
@@ -372,7 +374,7 @@ int64_t Schedule::flip_worklist() {
   std::sort(ranked.begin(), ranked.end());
   EdgeRemovalScratch scratch;
   int64_t flips = 0;
-  if (tet_tried_.size() < topology_.slot_count()) tet_tried_.resize(topology_.slot_count(), 0);
+  if (tet_tried_.size() < topology_.slot_count()) grow_to(tet_tried_, topology_.slot_count(), uint64_t{0});
   // The tets are tried one by one in quality order, as below; their flips are worked out ahead
   // for a chunk at a time in parallel, and one is redone at its turn only where an earlier flip
   // of the chunk changed what it read (so the result is that of the plain loop, any threads).
@@ -507,13 +509,13 @@ bool Schedule::try_insertion(int32_t t) {
     }
     // Apply: the new vertex, its tets, then smooth it and its neighbours.
     topology_.add_vertex();
-    positions_.push_back(plan.point);
-    roles_.push_back(plan.role);
-    pending_.push_back(0);
-    parent_.push_back(plan.parent < 0 ? -1 : origin(plan.parent));
-    contracted_.push_back(0);
-    vertex_changed_.push_back(clock_);
-    vertex_tried_.push_back(0);
+    append(positions_, plan.point);
+    append(roles_, plan.role);
+    append(pending_, uint8_t{0});
+    append(parent_, plan.parent < 0 ? -1 : origin(plan.parent));
+    append(contracted_, uint8_t{0});
+    append(vertex_changed_, clock_);
+    append(vertex_tried_, uint64_t{0});
     const std::vector<int32_t> slots = topology_.replace(plan.removed, plan.added, plan.labels, plan.new_hull);
     const std::vector<std::pair<int32_t, Vec3>> moved = smooth_edit(m, around);
     around.push_back(m);
@@ -617,7 +619,8 @@ int64_t Schedule::contract_worklist() {
     if (topology_.alive(t) && quality_[at(t)] < params_.insertion_below_deg) ranked.emplace_back(quality_[at(t)], t);
   std::sort(ranked.begin(), ranked.end());
   int64_t contractions = 0;
-  if (contraction_tried_.size() < topology_.slot_count()) contraction_tried_.resize(topology_.slot_count(), 0);
+  if (contraction_tried_.size() < topology_.slot_count())
+    grow_to(contraction_tried_, topology_.slot_count(), uint64_t{0});
   for (const auto& [q0, t] : ranked) {
     if (!topology_.alive(t) || quality_[at(t)] != q0) continue;  // removed or changed by an earlier edit
     if (last_change(t) <= contraction_tried_[at(t)]) continue;  // nothing around it changed since its last try

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include "improve/grow.hpp"
 #include "tetpress/errors.hpp"
 #include "tetpress/face_pairs.hpp"
 
@@ -169,7 +170,7 @@ bool TetTopology::interior_face(int32_t t, int i) const {
 }
 
 int32_t TetTopology::add_vertex() {
-  vertex_tet_.push_back(kNoTet);
+  append(vertex_tet_, kNoTet);
   return static_cast<int32_t>(vertex_tet_.size() - 1);
 }
 
@@ -223,11 +224,11 @@ std::vector<int32_t> TetTopology::replace(std::span<const int32_t> removed, std:
       free_.pop_back();
     } else {
       s = static_cast<int32_t>(tets_.size());
-      tets_.emplace_back();
-      neighbour_.emplace_back();
-      label_.push_back(0);
-      alive_.push_back(0);
-      for (auto& data : cell_data_) data.push_back(0);
+      append(tets_, Tet{});
+      append(neighbour_, std::array<int32_t, 4>{});
+      append(label_, 0);
+      append(alive_, uint8_t{0});
+      for (auto& data : cell_data_) append(data, 0);
     }
     const auto u = static_cast<std::size_t>(s);
     tets_[u] = t;

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "improve/grow.hpp"
 #include "improve/tet_topology.hpp"
 #include "improve_support.hpp"
 #include "tetpress/errors.hpp"
@@ -151,6 +152,26 @@ TEST(TetTopology, RejectsNonConformingInput) {
 
 // face_pairs against a quadratic search over all faces, on a jittered Kuhn box (every face
 // of every tet either glued to exactly one other or on the hull).
+// The stage's arrays grow by an eighth when full (push_back would double them), keep their
+// values, and never move when there is room.
+TEST(ImproveGrowth, AnEighthMoreWhenFull) {
+  std::vector<int32_t> values(8000);
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<int32_t>(i);
+  values.shrink_to_fit();
+  append(values, int32_t{-1});
+  EXPECT_EQ(values.capacity(), 8000u + 1000u + 64u);
+  EXPECT_EQ(values.size(), 8001u);
+  EXPECT_EQ(values[7999], 7999);
+  EXPECT_EQ(values.back(), -1);
+  const int32_t* data = values.data();
+  grow_to(values, 9000, int32_t{7});  // within the room: no move
+  EXPECT_EQ(values.data(), data);
+  EXPECT_EQ(values.back(), 7);
+  grow_to(values, 20000, int32_t{3});  // more than an eighth: exactly what is asked
+  EXPECT_EQ(values.capacity(), 20000u);
+  EXPECT_EQ(values[8000], -1);
+}
+
 TEST(FacePairs, EqualsTheQuadraticMatching) {
   const TetMesh mesh = kuhn_box(3, 4, 2, 0.1, 7);
   const FacePairs pairs = face_pairs(mesh.tets, mesh.vertices.size());
