@@ -1,5 +1,5 @@
-// face_pairs: a counting sort of the tet faces by their smallest vertex, then each small bucket
-// sorted by the other two vertices and its slot and scanned for equal faces; all in parallel.
+// face_pairs: a counting sort of the tet face slots by their smallest vertex, then each small
+// bucket sorted by the other two vertices and the slot and scanned for equal faces; in parallel.
 #include "tetpress/face_pairs.hpp"
 
 #include <tbb/blocked_range.h>
@@ -45,16 +45,18 @@ FacePairs face_pairs(const std::vector<Tet>& tets, std::size_t vertex_count) {
             .fetch_add(1, std::memory_order_relaxed);
   });
   for (std::size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
-  std::vector<BucketEntry> entries(slots);
+  // Each bucket holds its faces' slots only (4 bytes a face instead of 12: this array is the
+  // function's peak); the faces are read back from the tets when the bucket is sorted.
+  std::vector<int32_t> bucketed(slots);
   {
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size(), 4096), [&](const auto& r) {
       for (std::size_t t = r.begin(); t != r.end(); ++t) {
         for (int k = 0; k < 4; ++k) {
-          const std::array<int32_t, 3> f = sorted_face(tets[t], k);
+          const int32_t smallest = sorted_face(tets[t], k)[0];
           const uint32_t place =
-              std::atomic_ref<uint32_t>(fill[static_cast<std::size_t>(f[0])]).fetch_add(1, std::memory_order_relaxed);
-          entries[place] = {f[1], f[2], static_cast<int32_t>(4 * t) + k};
+              std::atomic_ref<uint32_t>(fill[static_cast<std::size_t>(smallest)]).fetch_add(1, std::memory_order_relaxed);
+          bucketed[place] = static_cast<int32_t>(4 * t) + k;
         }
       }
     });
@@ -63,8 +65,15 @@ FacePairs face_pairs(const std::vector<Tet>& tets, std::size_t vertex_count) {
   out.partner.assign(slots, -1);
   std::vector<int32_t> overfull(vertex_count, -1);  // per bucket: a slot of its first overfull face
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertex_count, 1024), [&](const auto& r) {
+    std::vector<BucketEntry> entries;
     for (std::size_t v = r.begin(); v != r.end(); ++v) {
-      const auto begin = entries.begin() + start[v], end = entries.begin() + start[v + 1];
+      entries.clear();
+      for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
+        const int32_t slot = bucketed[i];
+        const std::array<int32_t, 3> f = sorted_face(tets[static_cast<std::size_t>(slot / 4)], slot % 4);
+        entries.push_back({f[1], f[2], slot});
+      }
+      const auto begin = entries.begin(), end = entries.end();
       std::sort(begin, end);
       for (auto it = begin; it != end;) {
         auto next = it + 1;
