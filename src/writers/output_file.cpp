@@ -15,6 +15,7 @@
 namespace tetpress::detail {
 
 OutputFile::OutputFile(std::filesystem::path target) : target_(std::move(target)) {
+  buffer_.reserve(kFlushBytes + 4096);  // a block and the line that fills it: no regrowth
   std::random_device rd;
   for (int attempt = 0; attempt < 16; ++attempt) {
     const uint64_t r = (static_cast<uint64_t>(rd()) << 32) ^ rd();

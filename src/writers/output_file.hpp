@@ -58,7 +58,9 @@ class OutputFile {
   const std::filesystem::path& target() const { return target_; }
 
  private:
-  static constexpr std::size_t kFlushBytes = std::size_t{8} << 20;
+  // Blocks of 1 MiB: large enough that the write calls cost nothing, small enough not to be a
+  // run's peak (a buffer of the whole file of a small mesh was: spot -l 13, 8 MiB of 54 MB).
+  static constexpr std::size_t kFlushBytes = std::size_t{1} << 20;
   void flush();
   [[noreturn]] void fail(const std::string& what, int err);
 
