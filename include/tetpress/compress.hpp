@@ -134,6 +134,7 @@ struct CompressResult {
   std::vector<Vec3> positions;         // one per input vertex
   std::vector<uint8_t> arrived;        // 1: marked vertex placed exactly on the surface
   std::vector<uint8_t> halted_at_end;  // 1: marked, not arrived, halted at the last step
+  std::vector<uint8_t> on_hull;        // 1: a corner of a face of one tet (the mesh's hull)
   int steps = 0;                       // steps run
   int marked_count = 0;
   int arrived_count = 0;

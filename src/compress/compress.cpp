@@ -703,6 +703,10 @@ CompressResult Compression::summary(int steps, double min_ratio) {
   result.steps = steps;
   result.min_height_ratio = min_ratio;
   result.halted_at_end.assign(n_, 0);
+  result.on_hull.assign(n_, 0);
+  for (std::size_t f = 0; f < topo_.boundary_faces.size(); ++f)
+    if (topo_.boundary_face_labels[f][0] == 0)  // the label pair {0, the tet's}: no tet beyond
+      for (const int32_t v : topo_.boundary_faces[f]) result.on_hull[static_cast<std::size_t>(v)] = 1;
   std::vector<double> left(nm, 0.0);
   parallel_each(nm, [&](std::size_t m) {
     const auto i = static_cast<std::size_t>(ms_.vertex[m]);

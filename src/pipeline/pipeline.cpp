@@ -693,6 +693,7 @@ class PipelineRun {
           compress_to_boundary(result_.mesh, result_.marked, deepest, boundary, cp, compress_progress);
       result_.mesh.vertices = compressed.positions;
       result_.arrived = compressed.arrived;
+      hull_vertex_ = compressed.on_hull;
       stats_.compress_steps = compressed.steps;
       stats_.marked = compressed.marked_count;
       stats_.arrived = compressed.arrived_count;
@@ -717,7 +718,9 @@ class PipelineRun {
     const std::size_t n = result_.mesh.vertices.size();
     constraints.role.assign(n, VertexRole::free);
     constraints.pending.assign(n, 0);
-    const std::vector<uint8_t> hull_vertex = hull_vertices(result_.mesh);
+    // The compression found the d-mesh's hull (its tets have not changed since).
+    const std::vector<uint8_t> hull_vertex =
+        hull_vertex_.size() == n ? hull_vertex_ : hull_vertices(result_.mesh);
     for (std::size_t v = 0; v < n; ++v) {
       if (result_.marked[v]) {
         constraints.role[v] = targets_ ? targets_->role(static_cast<int32_t>(v)) : VertexRole::surface;
@@ -937,6 +940,8 @@ class PipelineRun {
   std::vector<int> levels_;  // the global levels asked for, coarse to fine
   int lattice_level_ = 0;    // the deepest level the grid's lattice must hold
   std::optional<BmtGrid> grid_;  // the hierarchy, kept between levels
+  std::vector<uint8_t>
+      hull_vertex_;  // per vertex of the compressed d-mesh: on its hull (CompressResult::on_hull)
   mutable tbb::enumerable_thread_specific<int32_t> hull_hint_{-1};  // hull_signed_distance's per thread
   // Thin parts are on (MeshOptions::feature_levels): the half thicknesses were found.
   bool thin_parts() const { return !half_thickness_.per_triangle.empty(); }

@@ -10,6 +10,7 @@
 #include "compress_support.hpp"
 #include "tetpress/compress.hpp"
 #include "tetpress/errors.hpp"
+#include "tetpress/face_pairs.hpp"
 
 namespace tetpress {
 namespace {
@@ -304,6 +305,12 @@ TEST(CompressGrid, Sphere) {
   const CompressParams params;
   const auto r = compress_to_boundary(c.mesh, c.marked, c.max_level, compress_test::per_vertex(shape), params);
   check_compressed(c, shape, r, params, "sphere");
+  // The d-mesh's hull is its marked layer: every corner of a face of one tet, none else.
+  const std::size_t n = c.mesh.vertices.size();
+  EXPECT_EQ(r.on_hull, unshared_face_vertices(c.mesh.tets, n, face_pairs(c.mesh.tets, n)));
+  std::size_t on_hull = 0;
+  for (const uint8_t flag : r.on_hull) on_hull += flag;
+  EXPECT_GT(on_hull, 100u);
 }
 
 TEST(CompressGrid, Box) {

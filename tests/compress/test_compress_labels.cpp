@@ -8,6 +8,7 @@
 
 #include "compress_support.hpp"
 #include "tetpress/compress.hpp"
+#include "tetpress/face_pairs.hpp"
 #include "writers/fixtures.hpp"
 
 namespace tetpress {
@@ -66,6 +67,15 @@ TEST(CompressLabels, InterfaceVerticesReachTheInterfacePlaneFromEitherSide) {
       EXPECT_NEAR(r.positions[v].z, g.start[v].z, 0.05) << v;
     }
     EXPECT_GT(compress_test::min_signed_volume6(r.positions, g.mesh.tets), 0.0) << shift;
+    // The hull: the corners of the faces of one tet, not those of the interface between labels.
+    const std::size_t n = g.mesh.vertices.size();
+    const std::vector<uint8_t> hull = unshared_face_vertices(g.mesh.tets, n, face_pairs(g.mesh.tets, n));
+    EXPECT_EQ(r.on_hull, hull) << shift;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (g.marked[v]) {
+        EXPECT_EQ(r.on_hull[v], 0) << v;  // inside the grid, on the interface
+      }
+    }
   }
 }
 
