@@ -940,8 +940,8 @@ class PipelineRun {
   std::vector<int> levels_;  // the global levels asked for, coarse to fine
   int lattice_level_ = 0;    // the deepest level the grid's lattice must hold
   std::optional<BmtGrid> grid_;  // the hierarchy, kept between levels
-  std::vector<uint8_t>
-      hull_vertex_;  // per vertex of the compressed d-mesh: on its hull (CompressResult::on_hull)
+  // Per vertex of the compressed d-mesh: on its hull (CompressResult::on_hull).
+  std::vector<uint8_t> hull_vertex_;
   mutable tbb::enumerable_thread_specific<int32_t> hull_hint_{-1};  // hull_signed_distance's per thread
   // Thin parts are on (MeshOptions::feature_levels): the half thicknesses were found.
   bool thin_parts() const { return !half_thickness_.per_triangle.empty(); }
