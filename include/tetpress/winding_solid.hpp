@@ -56,7 +56,8 @@ class WindingSolid {
   // bounding triangles where they are clean (no crossing, no open edge, no other role around),
   // else from w >= 1/2.
   SolidTarget target(const Vec3& p) const;
-  // target() without the side where it needs none (no plates): signed_distance >= 0 then.
+  // target() without the side where it needs none: signed_distance >= 0 then (the side is
+  // found only where a plate's boundary could be nearer than the bounding triangles').
   SolidTarget nearest_point(const Vec3& p) const;
   bool inside(const Vec3& p) const;  // w >= 1/2, or within a plate
   double winding_number(const Vec3& p) const;  // of the bounding and internal triangles

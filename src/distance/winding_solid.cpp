@@ -291,12 +291,29 @@ SolidTarget WindingSolid::nearest_point(const Vec3& p) const { return impl_->tar
 
 SolidTarget WindingSolid::Impl::target(const Vec3& p, bool side) const {
   const Impl& m = *this;
-  // The side decides between the solid and a plate; without plates only `side` asks for it.
-  side = side || m.sheets.has_value();
+  // The nearest plate's boundary point (a plate: a sheet thickened by sheet_half_thickness
+  // each way) and its signed distance.
+  std::optional<SolidTarget> plate;
+  if (m.sheets) {
+    const NearestResult r = m.sheets->closest(p);
+    if (r.triangle >= 0) {
+      const double half = m.params.sheet_half_thickness;
+      Vec3 out = p - r.closest;
+      const double len = norm(out);
+      out = len > 0.0 ? (1.0 / len) * out : m.sheet_normal[static_cast<std::size_t>(r.triangle)];
+      plate = SolidTarget{r.distance - half, r.closest + half * out, out, false};
+    }
+  }
   SolidTarget best;
   best.signed_distance = kInf;
   if (m.bounding) {
-    const NearestResult r = side ? m.bounding->nearest_by_pseudo_normals(p) : m.bounding->closest(p);
+    NearestResult r = side ? m.bounding->nearest_by_pseudo_normals(p) : m.bounding->closest(p);
+    // Without `side` the side decides only between the solid and a plate that could be nearer
+    // than the bounding point (the signed distance is then at most the unsigned one).
+    if (!side && plate && plate->signed_distance < r.distance && r.triangle >= 0) {
+      side = true;
+      r = m.bounding->nearest_by_pseudo_normals(p, r.triangle);
+    }
     if (r.triangle >= 0) {
       const auto k = static_cast<std::size_t>(r.triangle);
       bool inside = false;
@@ -311,17 +328,7 @@ SolidTarget WindingSolid::Impl::target(const Vec3& p, bool side) const {
       }
     }
   }
-  if (m.sheets) {
-    const NearestResult r = m.sheets->closest(p);
-    if (r.triangle >= 0) {
-      const double half = m.params.sheet_half_thickness;
-      Vec3 out = p - r.closest;
-      const double len = norm(out);
-      out = len > 0.0 ? (1.0 / len) * out : m.sheet_normal[static_cast<std::size_t>(r.triangle)];
-      const double s = r.distance - half;
-      if (s < best.signed_distance) best = {s, r.closest + half * out, out, false};
-    }
-  }
+  if (plate && plate->signed_distance < best.signed_distance) best = *plate;
   return best;
 }
 

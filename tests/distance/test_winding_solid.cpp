@@ -137,6 +137,49 @@ TEST(WindingSolid, FlatSheetBecomesAPlate) {
   EXPECT_EQ(dropped.target({0.5, 0.5, 0.1}).signed_distance, std::numeric_limits<double>::infinity());
 }
 
+// A ball with a fin beside it (a sheet at z = 0, 0.08 from the ball, a plate 0.1 thick each
+// way): nearest_point() finds the side only where the fin's plate could be nearer, and its
+// answer is target()'s everywhere (inside the ball by the fin, the ball's own point).
+TEST(WindingSolid, NearestPointIsTheTargetsPointBesideAPlate) {
+  BoundaryModel m = sphere({0.0, 0.0, 0.0}, 1.0, 16, 32);
+  const BoundaryModel fin = square_sheet(4);
+  const auto first = static_cast<int32_t>(m.vertices.size());
+  for (const Vec3& v : fin.vertices) m.vertices.push_back(Vec3{1.08 + v.x, v.y - 0.5, v.z});
+  for (const Triangle& t : fin.triangles) {
+    m.triangles.push_back({t[0] + first, t[1] + first, t[2] + first});
+    m.triangle_regions.push_back({1, 0});
+    m.triangle_patch.push_back(0);
+  }
+  WindingSolidParams params;
+  params.sheet_half_thickness = 0.1;
+  const WindingSolid solid(m, params);
+  EXPECT_EQ(solid.stats().sheet, static_cast<int64_t>(fin.triangles.size()));
+  int plate_nearer = 0, side_found = 0;
+  for (int i = 0; i <= 20; ++i) {
+    for (int j = 0; j <= 10; ++j) {
+      for (int k = 0; k <= 10; ++k) {
+        const Vec3 p{-1.5 + 0.2 * i, -1.0 + 0.2 * j, -0.5 + 0.1 * k};
+        const SolidTarget full = solid.target(p);
+        const SolidTarget nearest = solid.nearest_point(p);
+        ASSERT_EQ(nearest.closest, full.closest) << p.x << " " << p.y << " " << p.z;
+        ASSERT_EQ(nearest.normal, full.normal);
+        const bool on_plate = norm(full.closest) > 1.01;  // the fin begins at x = 1.08
+        // The signed distance, or the solid's without its sign where the side was not needed.
+        if (on_plate) {
+          ASSERT_EQ(nearest.signed_distance, full.signed_distance);
+        }
+        ASSERT_TRUE(nearest.signed_distance == full.signed_distance ||
+                    nearest.signed_distance == std::abs(full.signed_distance));
+        if (on_plate) ++plate_nearer;
+        if (!on_plate && nearest.signed_distance < 0.0) ++side_found;
+      }
+    }
+  }
+  // Points by the fin were among them, and points inside the ball whose side was needed.
+  EXPECT_GT(plate_nearer, 20);
+  EXPECT_GT(side_found, 0);
+}
+
 // Two overlapping balls given as two closed spheres: the parts of each inside the other are
 // internal, and a point in the lens aims for the union's boundary, not for them.
 TEST(WindingSolid, OverlappingSpheresGiveTheirUnion) {
