@@ -60,6 +60,8 @@ class WindingNumbers {
   void exact(const Vec3& p, std::span<double> w) const;
   void fast(const Vec3& p, std::span<double> w) const;
   void fast(const Vec3& p, std::span<double> w, double beta) const;  // this beta instead of the params'
+  // fast(p, w, beta)[region] (the same bits), at about the cost of one slot's far field.
+  double fast_region(const Vec3& p, int32_t region, double beta) const;
   // The region r >= 1 with the largest w_r > 0.5, else 0 (exterior).
   int32_t region_of(const Vec3& p) const;        // hierarchical
   int32_t region_of_exact(const Vec3& p) const;  // direct sum over every triangle

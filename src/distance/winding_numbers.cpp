@@ -31,6 +31,9 @@ struct WindingNumbers::Impl {
   // (x - center)_j (x - center)_k over the triangle; per i the 6 entries jk = xx yy zz xy xz yz.
   std::vector<std::array<double, 18>> moment2;
 
+  template <class Far, class Leaf>
+  void traverse(const Vec3& p, double beta, Far&& far, Leaf&& leaf) const;
+
   void add_exact(const Vec3& p, int32_t b, int32_t e, std::span<double> w) const {
     for (int32_t i = b; i < e; ++i) {
       const auto& c = corners[i];
@@ -140,6 +143,65 @@ void WindingNumbers::exact(const Vec3& p, std::span<double> w) const {
 
 void WindingNumbers::fast(const Vec3& p, std::span<double> w) const { fast(p, w, impl_->params.beta); }
 
+namespace {
+
+// The far field of node entry `at` (node * slots + region) seen from d = center - p:
+// Omega ~ G(d).D + sum_ij J_ij(d) M_ij + 1/2 sum_ijk H_ijk(d) N_ijk with G(r) = r/|r|^3,
+// J = I/|r|^3 - 3 r r^T/|r|^5 and H_ijk = -3 (d_ij r_k + d_ik r_j + d_jk r_i)/|r|^5 +
+// 15 r_i r_j r_k/|r|^7: dipole, first- and second-order corrections.
+struct FarPowers {
+  double inv3, inv5, inv7;
+};
+
+double far_field(const Vec3& dip, const std::array<double, 9>& mm, const std::array<double, 18>& n2,
+                 const Vec3& d, const FarPowers& f) {
+  const double trace = mm[0] + mm[4] + mm[8];
+  const double dmd = d.x * (mm[0] * d.x + mm[1] * d.y + mm[2] * d.z) +
+                     d.y * (mm[3] * d.x + mm[4] * d.y + mm[5] * d.z) +
+                     d.z * (mm[6] * d.x + mm[7] * d.y + mm[8] * d.z);
+  // Per i, N_i = [xx xy xz; xy yy yz; xz yz zz]: sum_i (N_i d)_i, sum_i d_i tr N_i and
+  // sum_i d_i d^T N_i d.
+  double row = 0.0, dtrace = 0.0, ddnd = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double* q = &n2[static_cast<std::size_t>(6 * a)];
+    const Vec3 nd{q[0] * d.x + q[3] * d.y + q[4] * d.z, q[3] * d.x + q[1] * d.y + q[5] * d.z,
+                  q[4] * d.x + q[5] * d.y + q[2] * d.z};
+    row += nd[a];
+    dtrace += d[a] * (q[0] + q[1] + q[2]);
+    ddnd += d[a] * dot(d, nd);
+  }
+  const double second = 0.5 * (-3.0 * (2.0 * row + dtrace) * f.inv5 + 15.0 * ddnd * f.inv7);
+  return dot(d, dip) * f.inv3 + trace * f.inv3 - 3.0 * dmd * f.inv5 + second;
+}
+
+}  // namespace
+
+// The hierarchical sum: far(node, d, powers) for a node farther than beta times its radius,
+// leaf(begin, end) for the triangles of a near leaf, depth first, first child first.
+template <class Far, class Leaf>
+void WindingNumbers::Impl::traverse(const Vec3& p, double beta, Far&& far, Leaf&& leaf) const {
+  const double beta2 = beta * beta;
+  int32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const int32_t k = stack[--top];
+    const Vec3 d = center[k] - p;
+    const double d2 = squared_norm(d);
+    const double r = radius[k];
+    if (d2 > beta2 * r * r) {
+      const double inv3 = 1.0 / (d2 * std::sqrt(d2));
+      const double inv5 = inv3 / d2;
+      far(static_cast<std::size_t>(k), d, FarPowers{inv3, inv5, inv5 / d2});
+    } else if (first_child[k] < 0) {
+      leaf(begin[k], end[k]);
+    } else {
+      stack[top++] = first_child[k] + 1;
+      stack[top++] = first_child[k];
+    }
+  }
+}
+
 void WindingNumbers::fast(const Vec3& p, std::span<double> w, double beta) const {
   const Impl& m = *impl_;
   if (beta <= 0.0 || m.first_child.empty()) {
@@ -147,53 +209,49 @@ void WindingNumbers::fast(const Vec3& p, std::span<double> w, double beta) const
     return;
   }
   std::fill(w.begin(), w.end(), 0.0);
-  const double beta2 = beta * beta;
-  int32_t stack[128];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const int32_t k = stack[--top];
-    const Vec3 d = m.center[k] - p;
-    const double d2 = squared_norm(d);
-    const double r = m.radius[k];
-    if (d2 > beta2 * r * r) {
-      // Omega ~ G(d).D + sum_ij J_ij(d) M_ij + 1/2 sum_ijk H_ijk(d) N_ijk with G(r) = r/|r|^3,
-      // J = I/|r|^3 - 3 r r^T/|r|^5 and H_ijk = -3 (d_ij r_k + d_ik r_j + d_jk r_i)/|r|^5 +
-      // 15 r_i r_j r_k/|r|^7 (d = center - p): dipole, first- and second-order corrections.
-      const double inv3 = 1.0 / (d2 * std::sqrt(d2));
-      const double inv5 = inv3 / d2;
-      const double inv7 = inv5 / d2;
-      const std::size_t base = static_cast<std::size_t>(k) * static_cast<std::size_t>(m.slots);
-      for (int32_t s = 0; s < m.slots; ++s) {
-        const Vec3& dip = m.dipole[base + s];
-        const auto& mm = m.moment[base + s];
-        const double trace = mm[0] + mm[4] + mm[8];
-        const double dmd = d.x * (mm[0] * d.x + mm[1] * d.y + mm[2] * d.z) +
-                           d.y * (mm[3] * d.x + mm[4] * d.y + mm[5] * d.z) +
-                           d.z * (mm[6] * d.x + mm[7] * d.y + mm[8] * d.z);
-        // Per i, N_i = [xx xy xz; xy yy yz; xz yz zz]: sum_i (N_i d)_i, sum_i d_i tr N_i and
-        // sum_i d_i d^T N_i d.
-        const auto& n2 = m.moment2[base + s];
-        double row = 0.0, dtrace = 0.0, ddnd = 0.0;
-        for (int a = 0; a < 3; ++a) {
-          const double* q = &n2[static_cast<std::size_t>(6 * a)];
-          const Vec3 nd{q[0] * d.x + q[3] * d.y + q[4] * d.z, q[3] * d.x + q[1] * d.y + q[5] * d.z,
-                        q[4] * d.x + q[5] * d.y + q[2] * d.z};
-          row += nd[a];
-          dtrace += d[a] * (q[0] + q[1] + q[2]);
-          ddnd += d[a] * dot(d, nd);
+  const auto slots = static_cast<std::size_t>(m.slots);
+  m.traverse(
+      p, beta,
+      [&](std::size_t k, const Vec3& d, const FarPowers& f) {
+        for (std::size_t s = 0; s < slots; ++s) {
+          const std::size_t at = k * slots + s;
+          w[s] += far_field(m.dipole[at], m.moment[at], m.moment2[at], d, f);
         }
-        const double second = 0.5 * (-3.0 * (2.0 * row + dtrace) * inv5 + 15.0 * ddnd * inv7);
-        w[s] += dot(d, dip) * inv3 + trace * inv3 - 3.0 * dmd * inv5 + second;
-      }
-    } else if (m.first_child[k] < 0) {
-      m.add_exact(p, m.begin[k], m.end[k], w);
-    } else {
-      stack[top++] = m.first_child[k] + 1;
-      stack[top++] = m.first_child[k];
-    }
-  }
+      },
+      [&](int32_t b, int32_t e) { m.add_exact(p, b, e, w); });
   for (double& x : w) x *= 0.25 * std::numbers::inv_pi;
+}
+
+double WindingNumbers::fast_region(const Vec3& p, int32_t region, double beta) const {
+  const Impl& m = *impl_;
+  if (region < 0 || region >= m.slots)
+    throw InvalidInput("winding numbers: no region slot " + std::to_string(region));
+  if (beta <= 0.0 || m.first_child.empty()) {
+    std::vector<double> w(static_cast<std::size_t>(m.slots));
+    exact(p, w);
+    return w[static_cast<std::size_t>(region)];
+  }
+  // The same terms in the same order as fast() adds into w[region].
+  double sum = 0.0;
+  const auto slots = static_cast<std::size_t>(m.slots);
+  const auto r = static_cast<std::size_t>(region);
+  m.traverse(
+      p, beta,
+      [&](std::size_t k, const Vec3& d, const FarPowers& f) {
+        const std::size_t at = k * slots + r;
+        sum += far_field(m.dipole[at], m.moment[at], m.moment2[at], d, f);
+      },
+      [&](int32_t b, int32_t e) {
+        for (int32_t i = b; i < e; ++i) {
+          const RegionPair& pair = m.regions[static_cast<std::size_t>(i)];
+          if (pair.from != region && pair.to != region) continue;
+          const auto& c = m.corners[static_cast<std::size_t>(i)];
+          const double om = solid_angle(p, c[0], c[1], c[2]);
+          if (pair.from == region) sum += om;
+          if (pair.to == region) sum -= om;
+        }
+      });
+  return sum * (0.25 * std::numbers::inv_pi);
 }
 
 namespace {

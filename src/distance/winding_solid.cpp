@@ -106,9 +106,7 @@ double side_mean(const WindingNumbers& winding, const BoundaryModel& surface, st
   const Vec3 centroid = (a + b + c) / 3.0;
   // Across the triangle w jumps by 1 (its own solid angle goes from -2 pi to 2 pi), so the
   // mean of the two sides is the inner side's value less 1/2, up to O(offset).
-  std::vector<double> w(static_cast<std::size_t>(winding.region_slots()));
-  winding.fast(centroid - offset, w, beta);
-  return w[1] - 0.5;
+  return winding.fast_region(centroid - offset, 1, beta) - 0.5;
 }
 
 }  // namespace
@@ -152,19 +150,15 @@ struct WindingSolid::Impl {
   std::optional<BoundaryDistance> sheets;
   std::vector<Vec3> sheet_normal;
 
-  double w(const Vec3& p) const {
-    if (!winding) return 0.0;
-    double values[2] = {0.0, 0.0};
-    winding->fast(p, std::span<double>(values, 2));
-    return values[1];
-  }
+  // w of the solid (region 1) at this beta, at the set one.
+  double w_beta(const Vec3& p, double beta) const { return winding ? winding->fast_region(p, 1, beta) : 0.0; }
+  double w(const Vec3& p) const { return w_beta(p, params.winding.beta); }
   // w(p) >= 1/2, first at a coarse beta (the second-order field at beta = 2 is within 8e-3
   // of the exact sums on the shared models' test points), at the set beta only near 1/2.
   bool inside_winding(const Vec3& p) const {
     if (!winding) return false;
-    double values[2] = {0.0, 0.0};
-    winding->fast(p, std::span<double>(values, 2), kCoarseBeta);
-    if (std::abs(values[1] - 0.5) > kCoarseMargin) return values[1] > 0.5;
+    const double coarse = w_beta(p, kCoarseBeta);
+    if (std::abs(coarse - 0.5) > kCoarseMargin) return coarse > 0.5;
     return w(p) >= 0.5;
   }
   Vec3 gradient(const Vec3& p) const {

@@ -588,9 +588,10 @@ class PipelineRun {
       params.grid_is_box = true;  // a BMT grid over its box
       params.progress = [&](double fraction) { report(progress_, stage_name("dmesh"), 0.95 * fraction); };
       // The landing points are where the compression's boundary queries put a vertex: the
-      // closest point, one search without the side (not six signed distances for a gradient).
+      // closest point, one search without the side (not six signed distances for a gradient;
+      // the winding solid's nearest_point() is its target()'s point).
       if (solid_) {
-        params.landing = [&](const Vec3& p) { return solid_->target(p).closest; };
+        params.landing = [&](const Vec3& p) { return solid_->nearest_point(p).closest; };
       } else {
         params.landing = [&](const Vec3& p) {
           int32_t& hint = hull_hint_.local();

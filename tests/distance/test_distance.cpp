@@ -184,6 +184,35 @@ TEST(WindingNumbers, SecondOrderFarField) {
   EXPECT_LT(error[1], 1e-5);
 }
 
+// One region's winding number alone is fast()'s value for it, to the bit, at any beta (exact
+// at beta 0), on two boxes with three region slots; no such slot is refused.
+TEST(WindingNumbers, OneRegionIsItsSlotOfAll) {
+  const BoundaryModel m = two_boxes();
+  WindingParams params;
+  params.max_leaf_triangles = 2;
+  const WindingNumbers w(m, params);
+  ASSERT_EQ(w.region_slots(), 3);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> coordinate(-1.0, 3.0);
+  std::vector<double> all(3);
+  int far_and_near = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Vec3 p{coordinate(random), coordinate(random), coordinate(random)};
+    for (const double beta : {0.0, 1.0, 2.0, 4.0}) {
+      w.fast(p, all, beta);
+      for (int32_t region = 0; region < 3; ++region)
+        ASSERT_EQ(w.fast_region(p, region, beta), all[static_cast<std::size_t>(region)])
+            << beta << " " << region;
+    }
+    std::vector<double> exact(3);
+    w.exact(p, exact);
+    far_and_near += w.fast_region(p, 1, 1.0) != exact[1] ? 1 : 0;  // the far field was used
+  }
+  EXPECT_GT(far_and_near, 0);
+  EXPECT_THROW(static_cast<void>(w.fast_region({0, 0, 0}, 3, 4.0)), InvalidInput);
+  EXPECT_THROW(static_cast<void>(w.fast_region({0, 0, 0}, -1, 4.0)), InvalidInput);
+}
+
 TEST(BoundaryDistance, TwoBoxesSidesAndInterface) {
   const BoundaryModel m = two_boxes();
   ASSERT_EQ(m.triangles.size(), 22u);
