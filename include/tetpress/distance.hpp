@@ -85,6 +85,10 @@ struct DistanceParams {
   // winding numbers are not built, which saves most of the memory; the queries that answer a
   // side (nearest, nearest_between, region_of, winding_numbers) throw std::logic_error.
   bool sides = true;
+  // With sides, false leaves out the winding numbers that decide nearest()'s ambiguous sides:
+  // nearest(), region_of() and winding_numbers() then throw std::logic_error, and
+  // nearest_by_pseudo_normals() answers (region -1 where the pseudo-normals cannot tell).
+  bool winding_numbers = true;
 };
 
 struct NearestResult {

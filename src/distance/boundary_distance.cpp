@@ -74,13 +74,18 @@ struct BoundaryDistance::Impl {
   // Vertex -> incident triangles, CSR.
   std::vector<int32_t> vt_offsets;
   std::vector<int32_t> vt_triangles;
-  std::optional<WindingNumbers> winding;  // only with params.sides
+  std::optional<WindingNumbers> winding;  // only with params.sides and params.winding_numbers
 
   Impl(const BoundaryModel& model, const DistanceParams& p) : params(p) {
-    if (p.sides) winding.emplace(model, p.winding);
+    if (p.sides && p.winding_numbers) winding.emplace(model, p.winding);
   }
   void require_sides(const char* query) const {
     if (!params.sides) throw std::logic_error(std::string("BoundaryDistance::") + query + ": built without sides");
+  }
+  void require_winding(const char* query) const {
+    require_sides(query);
+    if (!winding)
+      throw std::logic_error(std::string("BoundaryDistance::") + query + ": built without winding numbers");
   }
 
   static uint64_t pair_bit(int32_t pair) { return uint64_t{1} << std::min(pair, 63); }
@@ -528,6 +533,7 @@ BoundaryDistance::BoundaryDistance(BoundaryDistance&&) noexcept = default;
 BoundaryDistance& BoundaryDistance::operator=(BoundaryDistance&&) noexcept = default;
 
 NearestResult BoundaryDistance::nearest(const Vec3& p, int32_t hint) const {
+  impl_->require_winding("nearest");
   NearestResult out = nearest_by_pseudo_normals(p, hint);
   if (out.triangle < 0) {
     out.region = 0;
@@ -660,7 +666,7 @@ bool BoundaryDistance::any_within_below(const Vec3& p, double radius, const Tria
 }
 
 const WindingNumbers& BoundaryDistance::winding_numbers() const {
-  impl_->require_sides("winding_numbers");
+  impl_->require_winding("winding_numbers");
   return *impl_->winding;
 }
 

@@ -240,7 +240,11 @@ WindingSolid::WindingSolid(const BoundaryModel& surface, const WindingSolidParam
   if (!solid.empty()) m.winding.emplace(subset(surface, solid), params.winding);
   if (!m.bounding_triangle.empty()) {
     const BoundaryModel bounding = subset(surface, m.bounding_triangle);
-    m.bounding.emplace(bounding);
+    // The pseudo-normals give the side where the surface is clean, w elsewhere: no winding
+    // numbers of the bounding triangles alone.
+    DistanceParams bounding_params;
+    bounding_params.winding_numbers = false;
+    m.bounding.emplace(bounding, bounding_params);
     m.clean_triangle = clean_triangles(surface, bounding, m.bounding_triangle);
     m.clean_vertex.assign(surface.vertices.size(), 1);
     for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
@@ -263,7 +267,9 @@ WindingSolid::WindingSolid(const BoundaryModel& surface, const WindingSolidParam
     }
   }
   if (!sheet.empty() && params.sheet_half_thickness > 0.0) {
-    m.sheets.emplace(subset(surface, sheet));
+    DistanceParams closest_only;  // closest points: no side
+    closest_only.sides = false;
+    m.sheets.emplace(subset(surface, sheet), closest_only);
     for (const int32_t t : sheet) m.sheet_normal.push_back(unit_normal(surface, static_cast<std::size_t>(t)));
   }
 }

@@ -271,6 +271,35 @@ TEST_P(Models, ClosestPointsWithoutSides) {
   EXPECT_THROW((void)bare.winding_numbers(), std::logic_error);
 }
 
+// Without winding numbers the pseudo-normal sides and every interface query are the same.
+TEST_P(Models, PseudoNormalSidesWithoutWindingNumbers) {
+  const BoundaryModel m = load(GetParam());
+  const std::vector<Vec3> pts = sample_points(m, 2000, 5);
+  const BoundaryDistance full(m);
+  DistanceParams params;
+  params.winding_numbers = false;
+  const BoundaryDistance sides(m, params);
+  int ambiguous = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const NearestResult a = full.nearest_by_pseudo_normals(pts[i]);
+    const NearestResult b = sides.nearest_by_pseudo_normals(pts[i]);
+    ASSERT_EQ(a.distance, b.distance) << GetParam().name << " point " << i;
+    ASSERT_EQ(a.triangle, b.triangle);
+    ASSERT_EQ(a.region, b.region);
+    ambiguous += b.region < 0 ? 1 : 0;
+    const NearestResult c =
+        full.nearest_between(pts[i], m.triangle_regions[0].from, m.triangle_regions[0].to);
+    const NearestResult d =
+        sides.nearest_between(pts[i], m.triangle_regions[0].from, m.triangle_regions[0].to);
+    ASSERT_EQ(c.region, d.region);
+    ASSERT_EQ(c.triangle, d.triangle);
+  }
+  EXPECT_LT(ambiguous, static_cast<int>(pts.size()));
+  EXPECT_THROW((void)sides.nearest(pts[0]), std::logic_error);
+  EXPECT_THROW((void)sides.region_of(pts[0]), std::logic_error);
+  EXPECT_THROW((void)sides.winding_numbers(), std::logic_error);
+}
+
 // 100,000 points: nearest().region against the hierarchical winding numbers, and the
 // hierarchical winding numbers against the exact ones (on a subset) within 1e-3.
 TEST_P(Models, SidesMatchWindingNumbers) {
