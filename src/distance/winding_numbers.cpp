@@ -145,13 +145,15 @@ void WindingNumbers::fast(const Vec3& p, std::span<double> w) const { fast(p, w,
 
 namespace {
 
-// The far field of node entry `at` (node * slots + region) seen from d = center - p:
-// Omega ~ G(d).D + sum_ij J_ij(d) M_ij + 1/2 sum_ijk H_ijk(d) N_ijk with G(r) = r/|r|^3,
-// J = I/|r|^3 - 3 r r^T/|r|^5 and H_ijk = -3 (d_ij r_k + d_ik r_j + d_jk r_i)/|r|^5 +
-// 15 r_i r_j r_k/|r|^7: dipole, first- and second-order corrections.
+// 1 / |d|^3, 1 / |d|^5 and 1 / |d|^7 of a node's centre seen from the point.
 struct FarPowers {
   double inv3, inv5, inv7;
 };
+
+// The far field of one node and region (its dipole, first and second moments) seen from
+// d = center - p: Omega ~ G(d).D + sum_ij J_ij(d) M_ij + 1/2 sum_ijk H_ijk(d) N_ijk with
+// G(r) = r/|r|^3, J = I/|r|^3 - 3 r r^T/|r|^5 and H_ijk = -3 (d_ij r_k + d_ik r_j + d_jk r_i)/|r|^5
+// + 15 r_i r_j r_k/|r|^7: dipole, first- and second-order corrections.
 
 double far_field(const Vec3& dip, const std::array<double, 9>& mm, const std::array<double, 18>& n2,
                  const Vec3& d, const FarPowers& f) {

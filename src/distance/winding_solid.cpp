@@ -150,7 +150,7 @@ struct WindingSolid::Impl {
   std::optional<BoundaryDistance> sheets;
   std::vector<Vec3> sheet_normal;
 
-  // w of the solid (region 1) at this beta, at the set one.
+  // w of the solid (region 1): at this beta, and at the set one.
   double w_beta(const Vec3& p, double beta) const { return winding ? winding->fast_region(p, 1, beta) : 0.0; }
   double w(const Vec3& p) const { return w_beta(p, params.winding.beta); }
   // w(p) >= 1/2, first at a coarse beta (the second-order field at beta = 2 is within 8e-3
