@@ -238,16 +238,23 @@ TEST_P(Models, QueriesMatchBruteForce) {
   }
 }
 
+// The model's unordered region pairs (lower id first), sorted.
+std::vector<std::pair<int32_t, int32_t>> region_pairs(const BoundaryModel& m) {
+  std::vector<std::pair<int32_t, int32_t>> pairs;
+  for (const RegionPair& rp : m.triangle_regions)
+    pairs.emplace_back(std::min(rp.from, rp.to), std::max(rp.from, rp.to));
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
 // Built without sides (DistanceParams::sides = false, as the fidelity measure builds it), the
 // structure answers closest() and closest_between() exactly as the full one answers nearest()
 // and nearest_between() (same distance, triangle and point), and refuses the side queries.
 TEST_P(Models, ClosestPointsWithoutSides) {
   const BoundaryModel m = load(GetParam());
   const std::vector<Vec3> pts = sample_points(m, 2000, 3);
-  std::vector<std::pair<int32_t, int32_t>> pairs;
-  for (const RegionPair& rp : m.triangle_regions) pairs.emplace_back(std::min(rp.from, rp.to), std::max(rp.from, rp.to));
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  const std::vector<std::pair<int32_t, int32_t>> pairs = region_pairs(m);
   const BoundaryDistance full(m);
   DistanceParams params;
   params.sides = false;
@@ -279,6 +286,7 @@ TEST_P(Models, PseudoNormalSidesWithoutWindingNumbers) {
   DistanceParams params;
   params.winding_numbers = false;
   const BoundaryDistance sides(m, params);
+  const std::vector<std::pair<int32_t, int32_t>> pairs = region_pairs(m);
   int ambiguous = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const NearestResult a = full.nearest_by_pseudo_normals(pts[i]);
@@ -287,10 +295,9 @@ TEST_P(Models, PseudoNormalSidesWithoutWindingNumbers) {
     ASSERT_EQ(a.triangle, b.triangle);
     ASSERT_EQ(a.region, b.region);
     ambiguous += b.region < 0 ? 1 : 0;
-    const NearestResult c =
-        full.nearest_between(pts[i], m.triangle_regions[0].from, m.triangle_regions[0].to);
-    const NearestResult d =
-        sides.nearest_between(pts[i], m.triangle_regions[0].from, m.triangle_regions[0].to);
+    const auto& [lo, hi] = pairs[i % pairs.size()];
+    const NearestResult c = full.nearest_between(pts[i], lo, hi);
+    const NearestResult d = sides.nearest_between(pts[i], lo, hi);
     ASSERT_EQ(c.region, d.region);
     ASSERT_EQ(c.triangle, d.triangle);
   }
