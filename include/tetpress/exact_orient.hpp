@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cmath>
-#include <vector>
 
 #include "tetpress/geometry.hpp"
 
@@ -16,25 +15,33 @@ inline void two_sum(double a, double b, double& x, double& y) {
   y = (a - (x - bv)) + (b - bv);
 }
 
-// Adds a double to a nonoverlapping expansion (increasing magnitude), dropping zeros.
-inline void grow(std::vector<double>& e, double b) {
-  std::vector<double> out;
-  out.reserve(e.size() + 1);
+// A nonoverlapping expansion (increasing magnitude, no zeros) of at most kCapacity components
+// on the stack: orient3d_exact's 96 error-free terms fit even if none ever cancelled.
+struct Expansion {
+  static constexpr int kCapacity = 96;
+  double component[kCapacity];
+  int size = 0;
+};
+
+// Adds a double to the expansion, dropping zeros (Grow-Expansion with zero elimination), in
+// place: the i-th kept component is written at or before the i-th read.
+inline void grow(Expansion& e, double b) {
   double q = b;
-  for (const double c : e) {
+  int kept = 0;
+  for (int i = 0; i < e.size; ++i) {
     double s = 0.0, t = 0.0;
-    two_sum(q, c, s, t);
+    two_sum(q, e.component[i], s, t);
     q = s;
-    if (t != 0.0) out.push_back(t);
+    if (t != 0.0) e.component[kept++] = t;
   }
-  if (q != 0.0) out.push_back(q);
-  e.swap(out);
+  if (q != 0.0) e.component[kept++] = q;
+  e.size = kept;
 }
 
 inline int orient3d_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   // det of rows (p, 1) for p = a, b, c, d: sum over permutations of +-p0_x p1_y p2_z.
   const Vec3* p[4] = {&a, &b, &c, &d};
-  std::vector<double> e;
+  Expansion e;
   // Leibniz expansion of the 4x4 determinant over ordered triples of distinct rows (i, j, k).
   for (int i = 0; i < 4; ++i) {
     for (int j = 0; j < 4; ++j) {
@@ -61,11 +68,10 @@ inline int orient3d_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec
       }
     }
   }
-  // The 4x4 determinant det[[a,1],[b,1],[c,1],[d,1]] equals -det[b-a, c-a, d-a].
-  for (auto it = e.rbegin(); it != e.rend(); ++it) {
-    if (*it != 0.0) return *it > 0.0 ? -1 : 1;
-  }
-  return 0;
+  // The 4x4 determinant det[[a,1],[b,1],[c,1],[d,1]] equals -det[b-a, c-a, d-a]; the
+  // largest component of a nonoverlapping expansion gives its sign.
+  if (e.size == 0) return 0;
+  return e.component[e.size - 1] > 0.0 ? -1 : 1;
 }
 
 // Sign of det[b-a, c-a, d-a] (the sign of signed_volume6).

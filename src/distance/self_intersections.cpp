@@ -54,11 +54,10 @@ int dominant_axis(const Vec3& n) {
   return ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);
 }
 
-// Closed segment [p, q] against closed triangle (a, b, c).
-bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+// Closed segment [p, q] against closed triangle (a, b, c), given the sides of p and q of the
+// triangle's plane (orient3d(a, b, c, .)).
+bool segment_meets_triangle(const Vec3& p, const Vec3& q, int sp, int sq, const Vec3& a, const Vec3& b,
                             const Vec3& c) {
-  const int sp = orient3(a, b, c, p);
-  const int sq = orient3(a, b, c, q);
   if (sp * sq > 0) return false;
   if (sp == 0 && sq == 0) {  // coplanar: 2D
     const int drop = dominant_axis(triangle_area_vector(a, b, c));
@@ -73,10 +72,24 @@ bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const V
   return (o1 >= 0 && o2 >= 0 && o3 >= 0) || (o1 <= 0 && o2 <= 0 && o3 <= 0);
 }
 
+bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+  return segment_meets_triangle(p, q, orient3(a, b, c, p), orient3(a, b, c, q), a, b, c);
+}
+
+// The sides of t's corners of u's plane; false when all three are strictly on one side (then
+// no edge of t meets u, nor any edge of u, in u's plane, meets t).
+bool straddles(const std::array<Vec3, 3>& t, const std::array<Vec3, 3>& u, int (&side)[3]) {
+  for (int i = 0; i < 3; ++i) side[i] = orient3(u[0], u[1], u[2], t[i]);
+  return !((side[0] > 0 && side[1] > 0 && side[2] > 0) || (side[0] < 0 && side[1] < 0 && side[2] < 0));
+}
+
 bool triangles_meet(const std::array<Vec3, 3>& t, const std::array<Vec3, 3>& u) {
+  int t_sides[3], u_sides[3];  // t's corners of u's plane, u's of t's
+  if (!straddles(t, u, t_sides) || !straddles(u, t, u_sides)) return false;
   for (int i = 0; i < 3; ++i) {
-    if (segment_meets_triangle(t[i], t[(i + 1) % 3], u[0], u[1], u[2])) return true;
-    if (segment_meets_triangle(u[i], u[(i + 1) % 3], t[0], t[1], t[2])) return true;
+    const int j = (i + 1) % 3;
+    if (segment_meets_triangle(t[i], t[j], t_sides[i], t_sides[j], u[0], u[1], u[2])) return true;
+    if (segment_meets_triangle(u[i], u[j], u_sides[i], u_sides[j], t[0], t[1], t[2])) return true;
   }
   return false;
 }
