@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "heap_settings.hpp"
 #include "progress_display.hpp"
 #include "tetpress/errors.hpp"
 
@@ -22,6 +23,7 @@ void report_error(const std::string& message) { std::cerr << "tetpress: error: "
 }  // namespace
 
 int main(int argc, char** argv) {
+  tetpress::app::keep_large_blocks_on_the_heap();
   CLI::App app{"tetpress: tetrahedral meshes of single- and multi-region boundary models",
                "tetpress"};
   app.set_version_flag("--version", "tetpress 0.1.0");

@@ -49,3 +49,7 @@ target_compile_definitions(test_mesh_levels PRIVATE TETPRESS_DATA_DIR="${TETPRES
   TETPRESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TETPRESS_BINARY="$<TARGET_FILE:tetpress>")
 add_dependencies(test_mesh_levels tetpress)
 gtest_discover_tests(test_mesh_levels PROPERTIES LABELS regression TIMEOUT 600)
+
+# The command's heap settings (apps/tetpress/heap_settings.cpp).
+tetpress_test(heap_settings SOURCES test_heap_settings.cpp ${PROJECT_SOURCE_DIR}/apps/tetpress/heap_settings.cpp)
+target_include_directories(test_heap_settings PRIVATE ${PROJECT_SOURCE_DIR}/apps/tetpress)
