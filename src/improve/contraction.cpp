@@ -136,6 +136,7 @@ bool plan_edge_contraction(const TetTopology& topology, const std::vector<Vec3>&
   }
 
   const QualityWeights angles_only{0.0, 0.0};
+  std::vector<int32_t> w_star;
   for (const int32_t t : plan.removed) {
     const Tet& old = topology.tet(t);
     for (int i = 0; i < 4; ++i)
@@ -155,6 +156,14 @@ bool plan_edge_contraction(const TetTopology& topology, const std::vector<Vec3>&
       const int ik = static_cast<int>(std::find(old.begin(), old.end(), kept) - old.begin());
       const int ig = static_cast<int>(std::find(old.begin(), old.end(), gone) - old.begin());
       if (topology.neighbour(t, ik) == kNoTet && topology.neighbour(t, ig) != kNoTet) return false;
+      // Its two other corners must keep a tet: a corner in tets of the edge only would be lost
+      // (an ear on the hull; saltdome -l 13 with the grid's diamonds flipped met one).
+      for (const int32_t w : old) {
+        if (w == gone || w == kept) continue;
+        topology.star(w, w_star);
+        if (std::all_of(w_star.begin(), w_star.end(), [&](int32_t s) { return contains(topology.tet(s), gone) && contains(topology.tet(s), kept); }))
+          return false;
+      }
       continue;
     }
     Tet merged = old;

@@ -225,6 +225,31 @@ TEST(EdgeContraction, AnInnerFaceIsNeverExposedAsHull) {
   EXPECT_FALSE(plan_edge_contraction(topology, mesh.vertices, roles, pending, anywhere, 0, 1, plan));
 }
 
+TEST(EdgeContraction, AVertexOfTheEdgeTetsOnlyIsNeverLost) {
+  // The pyramid over its base centre 0, with an ear below the base: tet (0, 1, 2, 5') holds
+  // vertex 5' = 6 and nothing else does. Merging 0 into 1 collapses that tet, and vertex 6 would
+  // be in no tet (replace() found that as an internal failure: saltdome -l 13 with BCC diamonds).
+  TetMesh mesh = pyramid_with_base_centre();
+  mesh.vertices.push_back({0.3, 0.3, -0.5});
+  mesh.tets.push_back({0, 1, 2, 6});
+  mesh.tet_region.push_back(1);
+  orient(mesh);
+  const TetTopology topology(mesh);
+  std::vector<VertexRole> roles(mesh.vertices.size(), VertexRole::surface);
+  roles[5] = VertexRole::fixed;
+  const std::vector<uint8_t> pending(mesh.vertices.size(), 0);
+  const ConstraintFn anywhere = [](int32_t, const Vec3& p) { return ConstraintPoint{p, {0, 0, 1}}; };
+  ContractionPlan plan;
+  EXPECT_FALSE(plan_edge_contraction(topology, mesh.vertices, roles, pending, anywhere, 0, 1, plan));
+  // Without the ear the same contraction is fine.
+  const TetMesh plain = pyramid_with_base_centre();
+  const TetTopology plain_topology(plain);
+  std::vector<VertexRole> plain_roles(plain.vertices.size(), VertexRole::surface);
+  plain_roles[5] = VertexRole::fixed;
+  EXPECT_TRUE(plan_edge_contraction(plain_topology, plain.vertices, plain_roles, std::vector<uint8_t>(plain.vertices.size(), 0),
+                                    anywhere, 0, 1, plan));
+}
+
 TEST(EdgeContraction, LinkIsASphereOrADisk) {
   using Faces = std::vector<std::array<int32_t, 3>>;
   const Faces tetrahedron{{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
