@@ -39,10 +39,7 @@ struct WorkMesh {
 
 using Face = std::array<int32_t, 3>;  // sorted vertex indices
 
-inline uint64_t edge_key(int32_t a, int32_t b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
-}
+using tetpress::edge_key;
 inline int32_t edge_lo(uint64_t key) { return static_cast<int32_t>(key >> 32); }
 inline int32_t edge_hi(uint64_t key) { return static_cast<int32_t>(key & 0xffffffffu); }
 
@@ -55,7 +52,7 @@ inline Face sorted_face(int32_t a, int32_t b, int32_t c) {
 
 // The faces of a tet: face i is opposite vertex i.
 constexpr std::array<std::array<int, 3>, 4> kTetFaces = {{{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}}};
-constexpr std::array<std::array<int, 2>, 6> kTetEdges = {{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
+using tetpress::kTetEdges;
 
 // slot = max(slot, value), safe against other threads doing the same (a maximum does not
 // depend on their order).
@@ -178,11 +175,7 @@ struct VertexStars {
 // through `stars` (built here when empty; the caller resets it when the tets change).
 int64_t settle(WorkMesh& mesh, double ratio, const DMeshParams& params, std::optional<VertexStars>& stars);
 
-// The index in kTetEdges of the strictly longest edge of `tet`, -1 on a tie. For a BMT tet it
-// is the refinement edge: in each of the three Maubach shapes the refinement edge is the unique
-// longest edge (its squared length is 3/2, 2 and 4/3 times the next one), so the rounding of
-// lattice positions cannot change it.
-int longest_edge(const std::vector<Vec3>& positions, const Tet& tet);
+using tetpress::longest_edge;  // (tet_mesh.hpp) the refinement edge of a BMT tet
 
 // Per edge of `edges` (sorted, unique, edges of `tets`): 1 when it is the longest edge of every
 // tet around it, so that bisecting it splits a whole BMT diamond (children are BMT tets again).

@@ -9,25 +9,6 @@
 
 namespace tetpress::dmesh_detail {
 
-int longest_edge(const std::vector<Vec3>& positions, const Tet& tet) {
-  int longest = -1;
-  double longest_length2 = -1.0;
-  bool tie = false;
-  for (int e = 0; e < 6; ++e) {
-    const auto& ends = kTetEdges[static_cast<std::size_t>(e)];
-    const double length2 = squared_norm(positions[static_cast<std::size_t>(tet[static_cast<std::size_t>(ends[0])])] -
-                                        positions[static_cast<std::size_t>(tet[static_cast<std::size_t>(ends[1])])]);
-    if (length2 > longest_length2) {
-      longest = e;
-      longest_length2 = length2;
-      tie = false;
-    } else if (length2 == longest_length2) {
-      tie = true;
-    }
-  }
-  return tie ? -1 : longest;
-}
-
 std::vector<uint8_t> diamond_spines(const std::vector<Vec3>& positions, const std::vector<Tet>& tets,
                                     const std::vector<uint64_t>& edges) {
   // 1 until some tet around the edge has another longest edge (or a tie).
