@@ -103,6 +103,9 @@ struct DMeshParams {
   // are then those on that box, found by their coordinates instead of from the faces (0.4 s
   // on a 2.7M-tet grid). False: from the faces, which also checks that no face has three tets.
   bool grid_is_box = false;
+  // phi at the grid's vertices where the caller has it already (NaN where not; empty: none),
+  // taken as given: it must be what `phi` gives there.
+  std::vector<double> known_phi;
 };
 
 // What one evaluation of the d-mesh found (evaluation 0 is on the input grid; each pass is

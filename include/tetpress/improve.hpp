@@ -204,4 +204,28 @@ struct ImproveResult {
 // inverted tets of an input (if any) are left as they are.
 ImproveResult improve_mesh(TetMesh& mesh, const ImproveConstraints& constraints, const ImproveParams& params = {});
 
+// ------------------------------------------------ diamond flips of the grid
+//
+// A diamond of the BMT is the set of tets around their common refinement edge (the unique
+// longest edge of each). At the levels = 1 mod 3 a diamond has four tets around a face
+// diagonal of the lattice cube, each with dihedral angles 45..120 degrees; the compression
+// adds a few degrees and puts most of those next to the boundary past the improvement's
+// target (125 degrees). A 4-4 flip of the diamond to the edge between the two cube centres
+// gives four tets of the body-centred cubic lattice (60..90 degrees), the shape Molino et al.
+// start from, and removes the long face diagonals that kept the marked vertices far from the
+// boundary. flip_diamonds makes that flip for every diamond of four tets of `level` (the
+// "level" cell data; -1: any level) with one label and one value of each cell data array,
+// whose apexes form a closed ring and whose better 4-4 flip raises the diamond's worst
+// quality q (improve_mesh's, weights from params) by more than params.min_improvement_deg,
+// and where new_edge_allowed (when set; called concurrently) accepts the new edge (p, q).
+// The tets keep their slots; vertices do not change. The diamonds are disjoint (a tet has at
+// most one unique longest edge): the result does not depend on the thread count.
+struct DiamondFlipStats {
+  int64_t diamonds = 0;  // diamonds of four tets with a closed ring, one label
+  int64_t flipped = 0;   // of those, flipped
+};
+// Throws InvalidInput for wrong sizes, indices out of range, or a level without "level" data.
+DiamondFlipStats flip_diamonds(TetMesh& mesh, int level = -1, const ImproveParams& params = {},
+                               const std::function<bool(int32_t, int32_t)>& new_edge_allowed = {});
+
 }  // namespace tetpress

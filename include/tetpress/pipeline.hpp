@@ -49,6 +49,19 @@ struct MeshOptions {
   DMeshParams dmesh;
   CompressParams compress;
   bool finish = true;  // run the improvement stage (PipelineStage::finish; --no-finish turns it off)
+  // One region: the grid's four-tet diamonds of the finest level (levels = 1 mod 3, tets of
+  // 45..120 degrees) are flipped to body-centred cubic tets (60..90; flip_diamonds,
+  // improve.hpp) before the d-mesh, except where the new edge would cross the boundary so
+  // steeply that its ends' landing points lie closer than bcc_steep_ratio of its length (the
+  // d-mesh's collapse_ratio is 0.5; at 0.5 fandisk -l 16 took 26 d-mesh passes, at 0.7 4).
+  // The stages from the d-mesh on see the flipped grid; --stop-after grid writes the BMT as
+  // built. Measured at -l 13 and -l 16 on spot, fandisk, rocker-arm, cheburashka and homer
+  // (see the closing note of the quality issue): every min and max dihedral as good or better
+  // but cheburashka -l 13's max (128.33 -> 128.39), 2-11x fewer tets below the improvement's
+  // target after the compression, 2-18 fewer compression steps (of 53-59). Several regions: not
+  // flipped (cgal_complex -l 13: volume error 0.06% -> 0.25%, saltdome 23.0 -> 20.9 degrees).
+  bool bcc_diamonds = true;
+  double bcc_steep_ratio = 0.7;
   ImproveParams improve;
   // With several regions, where a region's volume is off by more than
   // improve.volume_tolerance after the improvement rounds, its vertices still short of their
@@ -91,6 +104,7 @@ struct PipelineStats {
   int64_t grid_tets = 0;
   int64_t grid_vertices = 0;
   int64_t grid_split_diamonds = 0;
+  int64_t grid_diamond_flips = 0;  // four-tet diamonds flipped to BCC tets (MeshOptions::bcc_diamonds)
   DMeshStats dmesh;
   // Compression (without the per-vertex arrays).
   int compress_steps = 0;

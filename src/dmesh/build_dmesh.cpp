@@ -62,7 +62,14 @@ WorkMesh make_work_mesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMesh
     m.cell_data.emplace_back(nt, 0);
   }
   m.phi.assign(nv, 0.0);
-  tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) { m.phi[v] = phi(m.positions[v]); });
+  const std::vector<double>& known = params.known_phi;
+  if (!known.empty() && known.size() != nv) {
+    throw InvalidInput("dmesh: known_phi has " + std::to_string(known.size()) + " entries for " + std::to_string(nv) +
+                       " vertices");
+  }
+  tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) {
+    m.phi[v] = !known.empty() && !std::isnan(known[v]) ? known[v] : phi(m.positions[v]);
+  });
   for (std::size_t v = 0; v < nv; ++v) {
     if (!std::isfinite(m.phi[v])) {
       throw InvalidInput("dmesh: signed distance is not finite at grid vertex " + std::to_string(v));

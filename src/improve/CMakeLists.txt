@@ -1,3 +1,3 @@
 # Improvement stage: flips, constrained smoothing and halted-vertex placement on a worklist.
-tetpress_stage(improve SOURCES tet_quality.cpp tet_topology.cpp flips.cpp smoothing.cpp insertion.cpp contraction.cpp schedule.cpp improve.cpp
+tetpress_stage(improve SOURCES tet_quality.cpp diamond_flips.cpp tet_topology.cpp flips.cpp smoothing.cpp insertion.cpp contraction.cpp schedule.cpp improve.cpp
   DEPS tetpress_core TBB::tbb fmt::fmt)

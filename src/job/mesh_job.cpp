@@ -369,7 +369,7 @@ nlohmann::json MeshJob::level_report(const MeshJobLevel& level, const std::strin
         {"region_edges", region_edges_json(mesh_options_.region_edges, model_)},
         {"stop_after", options_.stop_after},
         {"output", output}}},
-      {"grid", {{"tets", stats.grid_tets}, {"vertices", stats.grid_vertices}, {"split_diamonds", stats.grid_split_diamonds}}},
+      {"grid", {{"tets", stats.grid_tets}, {"vertices", stats.grid_vertices}, {"split_diamonds", stats.grid_split_diamonds}, {"diamond_flips", stats.grid_diamond_flips}}},
       {"dmesh",
        {{"passes", stats.dmesh.passes},
         {"edges_bisected", stats.dmesh.edges_bisected},

@@ -3,9 +3,11 @@
 #include "tetpress/pipeline.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -330,6 +332,7 @@ class PipelineRun {
         return std::move(result_);
       }
       if (pass == 1) hull_distances();
+      if (options_.bcc_diamonds && region_ids(model_).size() == 1) flip_grid_diamonds();
       DMesh dmesh = build_dmesh_stage();
       regions(dmesh);
       result_.mesh = std::move(dmesh.mesh);
@@ -536,6 +539,37 @@ class PipelineRun {
     spdlog::info("grid: {} tets, {} vertices", stats_.grid_tets, stats_.grid_vertices);
   }
 
+  // The grid's four-tet diamonds of the finest level to BCC tets (MeshOptions::bcc_diamonds),
+  // but for a new edge that crosses the boundary steeply: the d-mesh would find it collapsing
+  // (both ends marked, landing close together) and resolve such edges a few per pass. The
+  // phi values asked here go on to the d-mesh.
+  void flip_grid_diamonds() {
+    const StageClock clock(stats_, "diamonds");
+    const std::vector<Vec3>& x = result_.mesh.vertices;
+    grid_phi_.assign(x.size(), std::numeric_limits<double>::quiet_NaN());
+    const auto phi_of = [&](int32_t v) {
+      std::atomic_ref<double> slot(grid_phi_[static_cast<std::size_t>(v)]);
+      double value = slot.load(std::memory_order_relaxed);
+      if (std::isnan(value)) {  // another thread may compute the same value: no harm
+        value = hull_signed_distance(x[static_cast<std::size_t>(v)]);
+        slot.store(value, std::memory_order_relaxed);
+      }
+      return value;
+    };
+    const double ratio = options_.bcc_steep_ratio;
+    const std::function<bool(int32_t, int32_t)> not_steep = [&](int32_t p, int32_t q) {
+      const double a = phi_of(p), b = phi_of(q);
+      if ((a < 0.0) == (b < 0.0)) return true;
+      // |phi(p) - phi(q)| / |p - q| is the cosine of the edge's angle with the boundary normal
+      // (a plane between p and q): the sine is how far apart their landing points are, per length.
+      const double c = std::min(1.0, std::abs(a - b) / norm(x[static_cast<std::size_t>(p)] - x[static_cast<std::size_t>(q)]));
+      return std::sqrt(1.0 - c * c) >= ratio;
+    };
+    const DiamondFlipStats d = flip_diamonds(result_.mesh, stats_.max_level, options_.improve, not_steep);
+    stats_.grid_diamond_flips = d.flipped;
+    if (d.diamonds > 0) spdlog::info("grid: {} of {} four-tet diamonds flipped to BCC tets", d.flipped, d.diamonds);
+  }
+
   // The model M = the union of all regions: its boundary is every triangle with the exterior
   // on one side. Signed distances to it drive the d-mesh and the compression.
   void hull_distances() {
@@ -592,6 +626,8 @@ class PipelineRun {
     {
       const StageClock clock(stats_, "dmesh");
       DMeshParams params = options_.dmesh;
+      params.known_phi = std::move(grid_phi_);
+      grid_phi_.clear();
       params.grid_is_box = true;  // a BMT grid over its box
       params.progress = [&](double fraction) { report(progress_, stage_name("dmesh"), 0.95 * fraction); };
       // The landing points are where the compression's boundary queries put a vertex: the
@@ -951,6 +987,7 @@ class PipelineRun {
   // Per vertex of the compressed d-mesh: on its hull (CompressResult::on_hull).
   std::vector<uint8_t> hull_vertex_;
   mutable tbb::enumerable_thread_specific<int32_t> hull_hint_{-1};  // hull_signed_distance's per thread
+  std::vector<double> grid_phi_;  // phi at the grid's vertices the diamond flips asked (NaN elsewhere)
   // Thin parts are on (MeshOptions::feature_levels): the half thicknesses were found.
   bool thin_parts() const { return !half_thickness_.per_triangle.empty(); }
   TriangleMinima half_thickness_;         // thin parts: per triangle, the least medial radius of its corners

@@ -65,6 +65,14 @@ void mesh_and_judge(const MeshCase& c) {
               1e-9 * q["total_volume"].get<double>());
   const double hausdorff = q["distance"]["hausdorff"].get<double>();
   EXPECT_NEAR(report["fidelity"]["hausdorff"].get<double>(), hausdorff, 0.05 * hausdorff);
+  // The grid's four-tet diamonds are flipped to BCC tets at the levels = 1 mod 3 only.
+  if (c.level >= 0) {
+    if (c.level % 3 == 1) {
+      EXPECT_GT(report["grid"]["diamond_flips"].get<int64_t>(), 0);
+    } else {
+      EXPECT_EQ(report["grid"]["diamond_flips"].get<int64_t>(), 0);
+    }
+  }
  std::cout << c.model << " " << resolution[0] << " " << resolution[1] << ": " << q["n_tets"] << " tets, dihedral "
             << q["min_dihedral_deg"] << " .. " << q["max_dihedral_deg"] << ", Hausdorff/edge "
             << hausdorff / finest_edge << ", volume error " << q["total_volume"].get<double>() / input_volume - 1.0
@@ -98,12 +106,17 @@ INSTANTIATE_TEST_SUITE_P(AboutAMillionTets, MeshModelsFine,
                          case_name);
 
 // spot at finest levels of all three residues mod 3 (the three Maubach shapes at the finest
-// level): 12, 13, 14 in CI; 15 to 19 (up to 3.7M tets) with `ctest -L slow`.
+// level): 12, 13, 14 in CI; 15 to 19 (up to 3.7M tets) with `ctest -L slow`. At 13 the grid's
+// diamonds become BCC tets: 27 / 125.5 degrees there (measured 27.39 / 125.21 on spot,
+// 27.56 / 124.99 on fandisk, 27.53 / 125.00 on rocker-arm; 26.44 / 127.04, 25.81 / 128.29 and
+// 26.50 / 127.01 without the flips).
 class MeshLevels : public ::testing::TestWithParam<MeshCase> {};
 TEST_P(MeshLevels, MeetTheFloorsAtEveryLevel) { mesh_and_judge(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(LevelSweep, MeshLevels,
-                         ::testing::Values(MeshCase{"spot", "", 12}, MeshCase{"spot", "", 13}, MeshCase{"spot", "", 14}),
+                         ::testing::Values(MeshCase{"spot", "", 12}, MeshCase{"spot", "", 13, 27.0, 125.5},
+                                           MeshCase{"spot", "", 14}, MeshCase{"fandisk", "", 13, 27.0, 125.5},
+                                           MeshCase{"rocker-arm", "", 13, 27.0, 125.5}),
                          case_name);
 
 class MeshLevelsFine : public ::testing::TestWithParam<MeshCase> {};

@@ -47,8 +47,9 @@ void expect_floors(const Judged& j, double min_dihedral, double max_dihedral) {
 }
 
 // --tolerance 0.5% on spot: the Hausdorff distance is within it, with at most half the tets of
-// the uniform run at level 13, whose Hausdorff distance is larger (so a uniform run as close
-// as the tolerance run needs a finer level and still more tets).
+// the uniform run at level 13, which is at most 10% closer (measured: 71,811 tets at 0.340% of
+// the diagonal against 168,235 at 0.314%; before the grid's diamond flips the uniform run was
+// the farther one, at 0.505%).
 TEST(MeshSizing, ToleranceMeetsItsBudgetWithHalfTheTets) {
   const ScratchDir dir("sizing");
   const std::string input = data_dir + "/single/spot.obj";
@@ -64,7 +65,7 @@ TEST(MeshSizing, ToleranceMeetsItsBudgetWithHalfTheTets) {
   const double hausdorff = tolerance.quality["distance"]["hausdorff"].get<double>();
   EXPECT_LE(hausdorff, budget);
   EXPECT_NEAR(tolerance.report["fidelity"]["hausdorff"].get<double>(), hausdorff, 0.05 * hausdorff);
-  EXPECT_GT(uniform.quality["distance"]["hausdorff"].get<double>(), hausdorff);
+  EXPECT_GT(uniform.quality["distance"]["hausdorff"].get<double>(), 0.9 * hausdorff);
   EXPECT_LE(2 * tolerance.quality["n_tets"].get<int64_t>(), uniform.quality["n_tets"].get<int64_t>());
   // Volume as the -e runs of the project keep it (within 1%) and the one-region floors.
   const double input_volume = tolerance.report["fidelity"]["volume_input"].get<double>();

@@ -168,6 +168,27 @@ TEST(DMeshPasses, NonManifoldVertexGetsEnveloped) {
   EXPECT_EQ(d.stats.evaluations.back().nonmanifold_vertices, 0);
 }
 
+// Known phi values are taken as given (the function is not asked there), NaN ones asked.
+TEST(DMeshInput, KnownPhiIsTakenAsGiven) {
+  const TetMesh m = two_tets();
+  const std::vector<double> table{-1.0, -3.0, -2.9, 2.9, 3.1};
+  const DMesh reference = build_dmesh(m, table_phi(m.vertices, table, 0.0));
+  DMeshParams known;
+  known.known_phi = table;
+  known.known_phi[4] = std::nan("");
+  // The function gives -5 at vertex 0 (deep enough for its neighbour at 3.1): the known -1
+  // (not deep enough) wins there; vertex 4 (NaN) comes from the function, 3.1.
+  std::vector<double> other = table;
+  other[0] = -5.0;
+  const DMesh d = build_dmesh(m, table_phi(m.vertices, other, 0.0), known);
+  EXPECT_EQ(d.phi, reference.phi);
+  EXPECT_EQ(enveloped_input(d, 5), enveloped_input(reference, 5));
+  EXPECT_EQ(enveloped_input(d, 5)[0], 0);
+  EXPECT_EQ(enveloped_input(build_dmesh(m, table_phi(m.vertices, other, 0.0)), 5)[0], 1);
+  known.known_phi.pop_back();
+  EXPECT_THROW(build_dmesh(m, table_phi(m.vertices, table, 0.0), known), InvalidInput);
+}
+
 TEST(DMeshInput, BadInputThrows) {
   const TetMesh m = two_tets();
   const auto phi = [](const Vec3& p) { return p.x - 0.5; };
