@@ -43,7 +43,8 @@
 // conforming); the midpoint of an edge of kind (a) is forced into E. Each later pass forces one
 // end of every remaining edge of kind (a) and (b) into E (see EnvelopeRule), the deeper end of
 // every collapsing edge and every non-manifold vertex itself. After each pass the settling, E,
-// the d-mesh and the marks are recomputed; the loop ends when nothing is inadequate. Then the
+// the d-mesh and the marks are recomputed; the loop ends when nothing is inadequate, or at
+// max_passes when only collapsing edges are left (DMeshStats::collapsing_edges_left). Then the
 // d-mesh boundary is a closed 2-manifold surface.
 //
 // Everything is index based (no per-tet heap object) and runs on oneTBB; the result is the
@@ -127,6 +128,9 @@ struct DMeshStats {
   int64_t internal_edges_bisected = 0;  // of which (a): their midpoints were forced into E
   int64_t vertices_enveloped_later = 0; // vertices forced into E by the later passes
   int64_t vertices_settled_out = 0;     // vertices kept out of E by the settling
+  // Collapsing edges (d) still there after max_passes, when nothing else was inadequate: the
+  // d-mesh is then taken as it is (without (a)-(c) it is adequate but for its quality).
+  int64_t collapsing_edges_left = 0;
   std::vector<DMeshPassCounts> evaluations;  // passes + 1 entries
   // The final d-mesh (= evaluations.back() without the zero inadequacy counts).
   int64_t tets = 0;
@@ -153,8 +157,8 @@ struct DMesh {
 // the model with signed distance `phi`. An empty result (no tet kept) means no grid vertex is
 // enveloped: the grid is too coarse for the model. Deterministic for any thread count.
 // Throws InvalidInput on a bad parameter, a tet index out of range, an int_cell_data array of
-// the wrong size, or a non-finite phi; MeshingFailed when inadequate edges or vertices remain
-// after max_passes (the message gives the counts left).
+// the wrong size, or a non-finite phi; MeshingFailed when inadequate edges of kind (a) or (b)
+// or vertices of kind (c) remain after max_passes (the message gives the counts left).
 DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshParams& params = {});
 // The same, taking the grid's arrays instead of a copy of them (the grid is left empty).
 DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams& params = {});

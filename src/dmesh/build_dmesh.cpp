@@ -252,6 +252,14 @@ DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams
     stats.evaluations.push_back(ev.counts);
     if (ev.adequate()) break;
     if (pass == params.max_passes) {
+      // Collapsing edges only: the d-mesh boundary is a closed 2-manifold already, and such an
+      // edge costs quality, not validity (one end halts in the compression). Each pass forces
+      // the deeper ends in, which can mark others next to them: on a thin part the chain may
+      // outlast the passes (ogre -l 15: 1 left after 32), and failing there was worse.
+      if (ev.counts.internal_marked_edges + ev.counts.nonmanifold_edges + ev.counts.nonmanifold_vertices == 0) {
+        stats.collapsing_edges_left = ev.counts.collapsing_edges;
+        break;
+      }
       throw MeshingFailed("dmesh: still inadequate after " + std::to_string(pass) + " passes: " +
                           std::to_string(ev.counts.internal_marked_edges) + " internal edges with both ends marked, " +
                           std::to_string(ev.counts.nonmanifold_edges) + " non-manifold edges, " +

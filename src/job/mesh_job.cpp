@@ -374,6 +374,7 @@ nlohmann::json MeshJob::level_report(const MeshJobLevel& level, const std::strin
        {{"passes", stats.dmesh.passes},
         {"edges_bisected", stats.dmesh.edges_bisected},
         {"vertices_enveloped_later", stats.dmesh.vertices_enveloped_later},
+        {"collapsing_edges_left", stats.dmesh.collapsing_edges_left},
         {"tets", stats.dmesh.tets},
         {"enveloped", stats.dmesh.enveloped},
         {"marked", stats.dmesh.marked}}},

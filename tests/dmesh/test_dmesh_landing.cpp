@@ -74,6 +74,22 @@ TEST(DMeshLanding, StandingEdgeIsCollapsingAndItsInsideEndJoinsE) {
   EXPECT_EQ(kept.marked[static_cast<std::size_t>(source_index(kept, 0))], 1);
 }
 
+TEST(DMeshLanding, CollapsingEdgesLeftAtThePassLimitAreAccepted) {
+  // With no pass allowed the standing edge stays: the d-mesh is taken as it is (it has no
+  // inadequacy of kind (a) to (c)), the edge counted, both ends marked. It used to throw.
+  const TetMesh m = standing_edge(-0.1);
+  DMeshParams none;
+  none.max_passes = 0;
+  const DMesh d = build_dmesh(m, plane_phi, none);
+  EXPECT_EQ(d.stats.passes, 0);
+  EXPECT_EQ(d.stats.collapsing_edges_left, 1);
+  EXPECT_EQ(d.stats.tets, 1);
+  EXPECT_EQ(d.marked[static_cast<std::size_t>(source_index(d, 0))], 1);
+  EXPECT_EQ(d.marked[static_cast<std::size_t>(source_index(d, 1))], 1);
+  // With the passes it is resolved and nothing is left.
+  EXPECT_EQ(build_dmesh(m, plane_phi).stats.collapsing_edges_left, 0);
+}
+
 TEST(DMeshLanding, StandingEdgeWithNoEndInsideIsLeft) {
   // Both ends outside: forcing one into E would put E outside the model.
   const DMesh d = build_dmesh(standing_edge(0.05), plane_phi);
