@@ -172,15 +172,28 @@ struct WindingSolid::Impl {
     return g;
   }
   // Newton steps from p to the w = 1/2 level set, each at most max_step long; nullopt when
-  // they do not get there.
+  // they do not get there. A step that does not reduce |w - 1/2| ends the search: near the
+  // level set Newton's steps shrink it, so the level set is out of reach from here (a step
+  // crossed the input surface, where w jumps by 1, or the field is too flat). The point before
+  // that step is taken when it is within 1e-3, as after the last step. On ogre -e 1% 72% of
+  // the searches failed, most after all 8 steps (63 evaluations of w each): 3.9 s of CPU.
   std::optional<std::pair<Vec3, Vec3>> onto_level_set(const Vec3& p, double max_step) const {
-    Vec3 q = p;
+    Vec3 q = p, previous_q;
+    Vec3 previous_g;
+    double previous_f = std::numeric_limits<double>::infinity();
     for (int iteration = 0; iteration < 8; ++iteration) {
       const double f = w(q) - 0.5;
+      if (!(std::abs(f) < std::abs(previous_f))) {
+        if (std::abs(previous_f) < 1e-3) return std::pair{previous_q, -1.0 * normalized(previous_g)};
+        return std::nullopt;
+      }
       const Vec3 g = gradient(q);
       const double g2 = squared_norm(g);
       if (!(g2 > 0.0)) return std::nullopt;
       if (std::abs(f) < 1e-4) return std::pair{q, (-1.0 / std::sqrt(g2)) * g};
+      previous_q = q;
+      previous_g = g;
+      previous_f = f;
       Vec3 step = (f / g2) * g;
       const double len = norm(step);
       if (len > max_step) step = (max_step / len) * step;
