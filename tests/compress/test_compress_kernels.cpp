@@ -65,15 +65,19 @@ RandomTets random_tets(std::size_t count, bool all_kinds, uint32_t seed) {
   return r;
 }
 
+// Both widths: two lanes, and four where the processor has AVX2 (else two again).
+constexpr KernelWidth kWidths[] = {KernelWidth::two, KernelWidth::widest};
+
 TEST(CompressKernels, AltitudeRangeEqualsTheScalarSprings) {
-  for (const std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{301}}) {
+  for (const KernelWidth width : kWidths)
+  for (const std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{5}, std::size_t{301}}) {
     const RandomTets r = random_tets(count, false, 7);
     const double ks = 1.3;
     // The whole range into a buffer from tet 0, and a part of it into a buffer from its first.
     for (const std::size_t t0 : {std::size_t{0}, count / 3}) {
       std::vector<Vec3> corner_f(4 * (count - t0));
       std::vector<double> tet_minh(count - t0);
-      const double ratio = altitude_range(t0, count, r.tets, r.x, r.h0, ks, t0, corner_f.data(), tet_minh.data());
+      const double ratio = altitude_range(t0, count, r.tets, r.x, r.h0, ks, t0, corner_f.data(), tet_minh.data(), width);
       double expected_ratio = 1.0e300;
       for (std::size_t t = t0; t < count; ++t) {
         const auto& c = r.tets[t];
@@ -96,11 +100,12 @@ TEST(CompressKernels, AltitudeRangeEqualsTheScalarSprings) {
 }
 
 TEST(CompressKernels, FloorTestEqualsTheScalarTest) {
+  for (const KernelWidth width : kWidths)
   for (const double fraction : {0.3, 0.4, 0.5}) {
     const std::size_t count = 401;
     const RandomTets r = random_tets(count, true, 11);
     std::vector<uint8_t> bad(count, 7);
-    below_floor_range(0, count, r.tets, r.x, r.h0, fraction, bad);
+    below_floor_range(0, count, r.tets, r.x, r.h0, fraction, bad, width);
     int flagged = 0;
     for (std::size_t t = 0; t < count; ++t) {
       const auto& c = r.tets[t];
