@@ -366,13 +366,13 @@ bool Compression::all_done() const {
 // negated for the second: x + (-f) == x - f exactly, so both ends see the same bits): each
 // vertex's force starts with their sum.
 void Compression::edge_springs() {
-  const auto& ve = topo_.vertex_edges;
-  parallel_each(n_, [&](std::size_t i) {
-    added_[i] = 0;
-    minh_[i] = 1.0e300;
-    if (fixed_[i]) return;
-    force_[i] = edge_force_sum(ve.item.data() + ve.begin(i), static_cast<std::size_t>(ve.end(i) - ve.begin(i)),
-                               topo_.edges, x_, v_, rest_, params_.ks, params_.kd);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, kGrain), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      added_[i] = 0;
+      minh_[i] = 1.0e300;
+    }
+    edge_springs_range(r.begin(), r.end(), topo_.vertex_edges, topo_.edges, x_, v_, rest_, params_.ks, params_.kd, fixed_,
+                       force_);
   });
 }
 

@@ -1,13 +1,15 @@
-// The vectorized edge-spring sum of the compression step loop: the force of all edge springs
-// on one vertex, two edges at a time in vector registers, bitwise equal to edge_force's sum.
+// The vectorized edge-spring sums of the compression step loop, two or four edges at a time in
+// vector registers (altitude_kernel.hpp's KernelWidth), bitwise equal to edge_force's sum.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "core/lanes.hpp"
-#include "compress/springs.hpp"
+#include "compress/altitude_kernel.hpp"
+#include "compress/topology.hpp"
+#include "tetpress/geometry.hpp"
 
 namespace tetpress::compress_detail {
 
@@ -16,44 +18,16 @@ namespace tetpress::compress_detail {
 // negated for the other end. The per-edge arithmetic is that of edge_force, operation by
 // operation, and the forces are added in item order, so the result is bitwise the same as the
 // scalar loop's.
-inline Vec3 edge_force_sum(const int32_t* items, std::size_t count, const std::vector<std::array<int32_t, 2>>& edges,
-                           const std::vector<Vec3>& x, const std::vector<Vec3>& v, const std::vector<double>& rest,
-                           double ks, double kd) {
-  Vec3 force{};
-  std::size_t s = 0;
-  for (; s + kLanes <= count; s += kLanes) {
-    Lanes dx, dy, dz, dvx, dvy, dvz, x0;
-    for (std::size_t l = 0; l < kLanes; ++l) {
-      const auto e = static_cast<std::size_t>(items[s + l] >> 1);
-      const auto a = static_cast<std::size_t>(edges[e][0]), b = static_cast<std::size_t>(edges[e][1]);
-      dx[l] = x[a].x - x[b].x;
-      dy[l] = x[a].y - x[b].y;
-      dz[l] = x[a].z - x[b].z;
-      dvx[l] = v[a].x - v[b].x;
-      dvy[l] = v[a].y - v[b].y;
-      dvz[l] = v[a].z - v[b].z;
-      x0[l] = rest[e];
-    }
-    const Lanes len = lane_sqrt(dx * dx + dy * dy + dz * dz);
-    const Lanes ux = dx / len, uy = dy / len, uz = dz / len;
-    const Lanes tension = ks * (len - x0) + kd * (dvx * ux + dvy * uy + dvz * uz);
-    const Lanes minus = -tension;
-    const Lanes zero{};
-    const Lanes fx = len > 0.0 ? minus * ux : zero;  // edge_force: no force on a null edge
-    const Lanes fy = len > 0.0 ? minus * uy : zero;
-    const Lanes fz = len > 0.0 ? minus * uz : zero;
-    for (std::size_t l = 0; l < kLanes; ++l) {
-      const Vec3 f{fx[l], fy[l], fz[l]};
-      force += (items[s + l] & 1) != 0 ? -f : f;
-    }
-  }
-  for (; s < count; ++s) {
-    const auto e = static_cast<std::size_t>(items[s] >> 1);
-    const auto a = static_cast<std::size_t>(edges[e][0]), b = static_cast<std::size_t>(edges[e][1]);
-    const Vec3 f = edge_force(x[a], x[b], v[a], v[b], rest[e], ks, kd);
-    force += (items[s] & 1) != 0 ? -f : f;
-  }
-  return force;
-}
+Vec3 edge_force_sum(const int32_t* items, std::size_t count, const std::vector<std::array<int32_t, 2>>& edges,
+                    const std::vector<Vec3>& x, const std::vector<Vec3>& v, const std::vector<double>& rest, double ks,
+                    double kd, KernelWidth width = KernelWidth::widest);
+
+// force[i] = edge_force_sum of vertex i's edges (vertex_edges) for every vertex of [i0, i1) that
+// is not fixed; the others are left as they are.
+void edge_springs_range(std::size_t i0, std::size_t i1, const Csr& vertex_edges,
+                        const std::vector<std::array<int32_t, 2>>& edges, const std::vector<Vec3>& x,
+                        const std::vector<Vec3>& v, const std::vector<double>& rest, double ks, double kd,
+                        const std::vector<uint8_t>& fixed, std::vector<Vec3>& force,
+                        KernelWidth width = KernelWidth::widest);
 
 }  // namespace tetpress::compress_detail

@@ -161,10 +161,36 @@ TEST(CompressKernels, EdgeForceSumEqualsTheScalarSum) {
         expected += (items[s] & 1) != 0 ? -f : f;
         null_edge_seen = null_edge_seen || (a == 3 && b == 7);
       }
-      expect_same_bits(edge_force_sum(items.data(), count, edges, x, v, rest, ks, kd), expected);
+      for (const KernelWidth width : kWidths)
+        expect_same_bits(edge_force_sum(items.data(), count, edges, x, v, rest, ks, kd, width), expected);
     }
   }
   EXPECT_TRUE(null_edge_seen);
+  // The range form over every vertex (their CSR lists as above), fixed ones left alone.
+  Csr vertex_edges;
+  vertex_edges.start.push_back(0);
+  for (int32_t vertex = 0; vertex < static_cast<int32_t>(n); ++vertex) {
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      if (edges[e][0] == vertex) vertex_edges.item.push_back(static_cast<int32_t>(2 * e));
+      if (edges[e][1] == vertex) vertex_edges.item.push_back(static_cast<int32_t>(2 * e + 1));
+    }
+    vertex_edges.start.push_back(static_cast<int64_t>(vertex_edges.item.size()));
+  }
+  std::vector<uint8_t> fixed(n, 0);
+  fixed[5] = 1;
+  for (const KernelWidth width : kWidths) {
+    std::vector<Vec3> force(n, Vec3{9, 9, 9});
+    edge_springs_range(1, n, vertex_edges, edges, x, v, rest, ks, kd, fixed, force, width);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i == 0 || i == 5) {
+        expect_same_bits(force[i], Vec3{9, 9, 9});
+        continue;
+      }
+      const auto b = static_cast<std::size_t>(vertex_edges.start[i]);
+      const auto count = static_cast<std::size_t>(vertex_edges.start[i + 1]) - b;
+      expect_same_bits(force[i], edge_force_sum(vertex_edges.item.data() + b, count, edges, x, v, rest, ks, kd, KernelWidth::two));
+    }
+  }
 }
 
 }  // namespace

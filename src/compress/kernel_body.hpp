@@ -1,5 +1,5 @@
-// The bodies of the compression's tet kernels for any vector width W (V: W doubles, a GCC
-// vector type; Ops: its square root), included by the kernel files that instantiate them.
+// The bodies of the compression's vectorized kernels (altitude springs, height floor, edge
+// springs) for a vector width W (V: W doubles, a GCC vector type; Ops: its square root).
 #pragma once
 
 // Only built-in types here: a kernel file may be compiled for another instruction set, and
@@ -12,11 +12,14 @@
 namespace tetpress::compress_detail {
 
 #if defined(TETPRESS_AVX2_KERNELS)
-// The four-lane kernels (altitude_kernel_avx2.cpp); call them only where the processor has AVX2.
+// The four-lane kernels (kernels_avx2.cpp); call them only where the processor has AVX2.
 double altitude_range_avx2(std::size_t t0, std::size_t t1, const int32_t* tets, const double* x, const double* h0,
                            double ks, std::size_t first, double* corner_f, double* tet_minh);
 void below_floor_avx2(std::size_t t0, std::size_t t1, const int32_t* tets, const double* x, const double* h0,
                       double fraction, uint8_t* bad);
+void edge_springs_avx2(std::size_t i0, std::size_t i1, const int64_t* start, const int32_t* items, const int32_t* edges,
+                       const double* x, const double* v, const double* rest, double ks, double kd, const uint8_t* fixed,
+                       double* force);
 #endif
 
 template <class V>
@@ -178,6 +181,86 @@ static void below_floor_body(std::size_t t0, std::size_t t1, const int32_t* tets
       below = below | (v2 < floor_h * floor_h * n2);
     }
     for (std::size_t l = 0; l < lanes; ++l) bad[b + l] = below[l] != 0 ? 1 : 0;
+  }
+}
+
+// edge_force_sum (edge_kernel.hpp) W edges at a time, the last count % W one by one: each
+// edge's force has the same bits in a lane as alone (edge_force), and they are added in item
+// order, so any width gives the same sum. out: 3 doubles.
+template <class V, std::size_t W, class Ops>
+static inline void edge_force_sum_body(const int32_t* items, std::size_t count, const int32_t* edges, const double* x,
+                                       const double* v, const double* rest, double ks, double kd, double* out) {
+  double fx_sum = 0.0, fy_sum = 0.0, fz_sum = 0.0;
+  const auto add = [&](int32_t item, double fx, double fy, double fz) {
+    if ((item & 1) != 0) {
+      fx = -fx;
+      fy = -fy;
+      fz = -fz;
+    }
+    fx_sum = fx_sum + fx;
+    fy_sum = fy_sum + fy;
+    fz_sum = fz_sum + fz;
+  };
+  std::size_t s = 0;
+  for (; s + W <= count; s += W) {
+    double dx[W], dy[W], dz[W], dvx[W], dvy[W], dvz[W], x0[W];
+    for (std::size_t l = 0; l < W; ++l) {
+      const auto e = static_cast<std::size_t>(items[s + l] >> 1);
+      const double* a = x + 3 * static_cast<std::size_t>(edges[2 * e]);
+      const double* b = x + 3 * static_cast<std::size_t>(edges[2 * e + 1]);
+      const double* va = v + 3 * static_cast<std::size_t>(edges[2 * e]);
+      const double* vb = v + 3 * static_cast<std::size_t>(edges[2 * e + 1]);
+      dx[l] = a[0] - b[0];
+      dy[l] = a[1] - b[1];
+      dz[l] = a[2] - b[2];
+      dvx[l] = va[0] - vb[0];
+      dvy[l] = va[1] - vb[1];
+      dvz[l] = va[2] - vb[2];
+      x0[l] = rest[e];
+    }
+    const V lx = make_lanes<V, W>(dx), ly = make_lanes<V, W>(dy), lz = make_lanes<V, W>(dz);
+    const V len = Ops::sqrt(lx * lx + ly * ly + lz * lz);
+    const V ux = lx / len, uy = ly / len, uz = lz / len;
+    const V tension = ks * (len - make_lanes<V, W>(x0)) +
+                      kd * (make_lanes<V, W>(dvx) * ux + make_lanes<V, W>(dvy) * uy + make_lanes<V, W>(dvz) * uz);
+    const V minus = -tension;
+    const V zero{};
+    const V fx = len > 0.0 ? minus * ux : zero;  // edge_force: no force on a null edge
+    const V fy = len > 0.0 ? minus * uy : zero;
+    const V fz = len > 0.0 ? minus * uz : zero;
+    for (std::size_t l = 0; l < W; ++l) add(items[s + l], fx[l], fy[l], fz[l]);
+  }
+  for (; s < count; ++s) {  // edge_force, operation by operation
+    const auto e = static_cast<std::size_t>(items[s] >> 1);
+    const double* a = x + 3 * static_cast<std::size_t>(edges[2 * e]);
+    const double* b = x + 3 * static_cast<std::size_t>(edges[2 * e + 1]);
+    const double* va = v + 3 * static_cast<std::size_t>(edges[2 * e]);
+    const double* vb = v + 3 * static_cast<std::size_t>(edges[2 * e + 1]);
+    const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+    const double len = __builtin_sqrt(dx * dx + dy * dy + dz * dz);
+    if (!(len > 0.0)) {
+      add(items[s], 0.0, 0.0, 0.0);
+      continue;
+    }
+    const double ux = dx / len, uy = dy / len, uz = dz / len;
+    const double tension = ks * (len - rest[e]) + kd * ((va[0] - vb[0]) * ux + (va[1] - vb[1]) * uy + (va[2] - vb[2]) * uz);
+    add(items[s], -tension * ux, -tension * uy, -tension * uz);
+  }
+  out[0] = fx_sum;
+  out[1] = fy_sum;
+  out[2] = fz_sum;
+}
+
+// The edge-spring force of every vertex of [i0, i1) that is not fixed (vertex_edges as CSR:
+// start, items), into force (3 doubles per vertex).
+template <class V, std::size_t W, class Ops>
+static void edge_springs_body(std::size_t i0, std::size_t i1, const int64_t* start, const int32_t* items,
+                              const int32_t* edges, const double* x, const double* v, const double* rest, double ks,
+                              double kd, const uint8_t* fixed, double* force) {
+  for (std::size_t i = i0; i < i1; ++i) {
+    if (fixed[i] != 0) continue;
+    edge_force_sum_body<V, W, Ops>(items + start[i], static_cast<std::size_t>(start[i + 1] - start[i]), edges, x, v,
+                                   rest, ks, kd, force + 3 * i);
   }
 }
 
