@@ -50,15 +50,39 @@ bool plan_edge_removal(const TetTopology& topology, const std::vector<Vec3>& x, 
   // A tet at or below the bar spoils every triangulation it is in (invalid tets included).
   const double floor = std::max(bar.quality, quality_before + bar.gain);
   s.triangle.assign(n * n * n, kInvalidQuality);
+  // Both tets of a triangle (above and below it) at once, two triangles at a time where the
+  // quad kernel has four lanes (the bits of one tet at a time either way).
+  const auto above_tet = [&](std::size_t i, std::size_t k, std::size_t j) {
+    return std::array<Vec3, 4>{x[at(r[i])], x[at(r[k])], x[at(r[j])], x[at(b)]};
+  };
+  const auto below_tet = [&](std::size_t i, std::size_t k, std::size_t j) {
+    return std::array<Vec3, 4>{x[at(r[i])], x[at(r[j])], x[at(r[k])], x[at(a)]};
+  };
+  const auto keep = [&](std::size_t i, std::size_t k, std::size_t j, double above, double below) {
+    if (above == kInvalidQuality || above <= floor || below <= floor) return;
+    s.triangle[(i * n + k) * n + j] = std::min(above, below);
+  };
+  std::array<std::size_t, 3> held{};
+  bool holding = false;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = i + 1; k < n; ++k)
       for (std::size_t j = k + 1; j < n; ++j) {
-        // Both tets of the triangle at once (the bits of one at a time).
-        const auto [above, below] = tet_quality_pair({x[at(r[i])], x[at(r[k])], x[at(r[j])], x[at(b)]},
-                                                     {x[at(r[i])], x[at(r[j])], x[at(r[k])], x[at(a)]}, weight);
-        if (above == kInvalidQuality || above <= floor || below <= floor) continue;
-        s.triangle[(i * n + k) * n + j] = std::min(above, below);
+        if (!holding) {
+          held = {i, k, j};
+          holding = true;
+          continue;
+        }
+        const auto [hi, hk, hj] = held;
+        const auto q = tet_quality_quad({above_tet(hi, hk, hj), below_tet(hi, hk, hj), above_tet(i, k, j), below_tet(i, k, j)}, weight);
+        keep(hi, hk, hj, q[0], q[1]);
+        keep(i, k, j, q[2], q[3]);
+        holding = false;
       }
+  if (holding) {
+    const auto [hi, hk, hj] = held;
+    const auto [above, below] = tet_quality_pair(above_tet(hi, hk, hj), below_tet(hi, hk, hj), weight);
+    keep(hi, hk, hj, above, below);
+  }
   s.best.assign(n * n, kInvalidQuality);
   s.split.assign(n * n, -1);
   for (std::size_t i = 0; i + 1 < n; ++i) s.best[i * n + i + 1] = std::numeric_limits<double>::infinity();

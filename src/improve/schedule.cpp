@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <tuple>
 
 #include <tbb/blocked_range.h>
@@ -81,7 +82,11 @@ Schedule::Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const I
   vertex_changed_.assign(positions_.size(), 1);
   vertex_tried_.assign(positions_.size(), 0);
   quality_.resize(topology_.slot_count());
-  tbb::parallel_for(std::size_t{0}, quality_.size(), [&](std::size_t t) { quality_[t] = quality_of_slot(static_cast<int32_t>(t)); });
+  std::vector<int32_t> all(quality_.size());
+  std::iota(all.begin(), all.end(), 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, all.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    set_qualities(std::span<const int32_t>(all).subspan(r.begin(), r.size()));
+  });
   for (std::size_t t = 0; t < quality_.size(); ++t)
     if (quality_[t] < params_.target_quality_deg) worklist_.push_back(static_cast<int32_t>(t));
 }
@@ -90,6 +95,19 @@ double Schedule::quality_of_slot(int32_t t) const {
   const Tet& k = topology_.tet(t);
   return tet_quality(positions_[at(k[0])], positions_[at(k[1])], positions_[at(k[2])], positions_[at(k[3])],
                      weights_);
+}
+
+void Schedule::set_qualities(std::span<const int32_t> slots) {
+  const auto corners = [&](int32_t t) {
+    const Tet& k = topology_.tet(t);
+    return std::array<Vec3, 4>{positions_[at(k[0])], positions_[at(k[1])], positions_[at(k[2])], positions_[at(k[3])]};
+  };
+  std::size_t i = 0;
+  for (; i + 3 < slots.size(); i += 4) {
+    const auto four = tet_quality_quad({corners(slots[i]), corners(slots[i + 1]), corners(slots[i + 2]), corners(slots[i + 3])}, weights_);
+    for (std::size_t j = 0; j < 4; ++j) quality_[at(slots[i + j])] = four[j];
+  }
+  for (; i < slots.size(); ++i) quality_[at(slots[i])] = quality_of_slot(slots[i]);
 }
 
 void Schedule::refresh(int32_t t) {
@@ -238,7 +256,7 @@ int64_t Schedule::smooth_worklist() {
         const SmoothingVertex sv{v, roles_[at(v)], pending_[at(v)] != 0};
         moves[i] = smooth_vertex(world, sv, stars[i], smoothing_, scratch).moves;
         if (moves[i] > 0)
-          for (const int32_t t : stars[i]) quality_[at(t)] = quality_of_slot(t);
+          set_qualities(stars[i]);
       }
     });
     // Stamps after the batch: the neighbours of different vertices of a batch may coincide.
@@ -437,6 +455,11 @@ double Schedule::lowest_quality(const std::vector<int32_t>& slots, bool stored) 
     return std::array<Vec3, 4>{positions_[at(k[0])], positions_[at(k[1])], positions_[at(k[2])], positions_[at(k[3])]};
   };
   std::size_t i = 0;
+  for (; i + 3 < slots.size(); i += 4) {
+    const auto four = tet_quality_quad({corners(slots[i]), corners(slots[i + 1]), corners(slots[i + 2]), corners(slots[i + 3])}, weights_);
+    lowest = std::min(std::min(lowest, four[0]), four[1]);
+    lowest = std::min(std::min(lowest, four[2]), four[3]);
+  }
   for (; i + 1 < slots.size(); i += 2) {
     const auto pair = tet_quality_pair(corners(slots[i]), corners(slots[i + 1]), weights_);
     lowest = std::min(std::min(lowest, pair[0]), pair[1]);

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "improve/contraction.hpp"
@@ -92,6 +93,8 @@ class Schedule {
   }
 
   double quality_of_slot(int32_t t) const;
+  // quality_[t] = quality_of_slot(t) for each of `slots`, four at a time (tet_quality_quad).
+  void set_qualities(std::span<const int32_t> slots);
   void refresh(int32_t t);  // q_ of slot t (growing q_ for new slots)
   // Stars of `vertices` (one vector each) and a greedy colouring in the given order: vertices
   // of one colour share no tet.

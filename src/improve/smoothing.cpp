@@ -26,12 +26,22 @@ std::array<Vec3, 4> corners_with(const SmoothingWorld& w, const Tet& t, int32_t 
 }
 
 // The minimum quality of the star with v at y; stops at the first tet at or below `bound`.
-// Two tets at a time (tet_quality_pair), so past the bound one more tet may be in the minimum:
-// the answer is at or below the bound either way.
+// Two tets at a time, so past the bound one more tet may be in the minimum: the answer is at or
+// below the bound either way. Four are evaluated at once (tet_quality_quad) and taken in two
+// pairs, the second only when the first stays above the bound: the pairs' answer, sooner.
 double star_quality(const SmoothingWorld& w, int32_t v, std::span<const int32_t> star, const Vec3& y, const QualityWeights& weight,
                     double bound) {
   double q = std::numeric_limits<double>::infinity();
   std::size_t i = 0;
+  for (; i + 3 < star.size(); i += 4) {
+    const auto four = tet_quality_quad({corners_with(w, w.topology.tet(star[i]), v, y), corners_with(w, w.topology.tet(star[i + 1]), v, y),
+                                        corners_with(w, w.topology.tet(star[i + 2]), v, y), corners_with(w, w.topology.tet(star[i + 3]), v, y)},
+                                       weight);
+    q = std::min(std::min(q, four[0]), four[1]);
+    if (q <= bound) return q;
+    q = std::min(std::min(q, four[2]), four[3]);
+    if (q <= bound) return q;
+  }
   for (; i + 1 < star.size(); i += 2) {
     const auto pair = tet_quality_pair(corners_with(w, w.topology.tet(star[i]), v, y),
                                        corners_with(w, w.topology.tet(star[i + 1]), v, y), weight);
@@ -121,7 +131,14 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
   s.ordered.clear();
   s.quality.clear();
   double fx = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < star.size(); i += 2) {
+  std::size_t four_end = 0;
+  for (; four_end + 3 < star.size(); four_end += 4) {
+    const auto four = tet_quality_quad({corners_with(w, w.topology.tet(star[four_end]), v, x), corners_with(w, w.topology.tet(star[four_end + 1]), v, x),
+                                        corners_with(w, w.topology.tet(star[four_end + 2]), v, x), corners_with(w, w.topology.tet(star[four_end + 3]), v, x)},
+                                       params.weight);
+    s.quality.insert(s.quality.end(), four.begin(), four.end());
+  }
+  for (std::size_t i = four_end; i < star.size(); i += 2) {
     const std::array<Vec3, 4> first = corners_with(w, w.topology.tet(star[i]), v, x);
     if (i + 1 == star.size()) {
       s.quality.push_back(tet_quality(first, params.weight));

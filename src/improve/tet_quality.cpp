@@ -3,6 +3,7 @@
 #include "improve/tet_quality.hpp"
 
 #include "core/lanes.hpp"
+#include "improve/quality_body.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -128,63 +129,45 @@ double combine(const Terms& t, const QualityWeights& w) {
   return std::min(q, t.rr_term);
 }
 
-// Two tets at once, lane by lane the operations above in the same order (so the same bits).
-struct LaneVec {
-  Lanes x, y, z;
+// Two or four tets at once (quality_body.hpp), lane by lane the operations above in the same
+// order (so the same bits).
+struct TwoLaneOps {
+  static Lanes sqrt(Lanes a) { return lane_sqrt(a); }
+  static Lanes abs(Lanes a) { return lane_abs(a); }
 };
-LaneVec lane_vec(const Vec3& a, const Vec3& b) { return {Lanes{a.x, b.x}, Lanes{a.y, b.y}, Lanes{a.z, b.z}}; }
-LaneVec operator-(const LaneVec& a, const LaneVec& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-LaneVec operator+(const LaneVec& a, const LaneVec& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-LaneVec scaled(Lanes s, const LaneVec& a) { return {s * a.x, s * a.y, s * a.z}; }
-Lanes dot(const LaneVec& a, const LaneVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-LaneVec cross(const LaneVec& a, const LaneVec& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+using TwoLaneKernel = QualityKernel<Lanes, kLanes, TwoLaneOps>;
 
-Lanes lane_fast_acos(Lanes x) {
-  const Lanes one{1.0, 1.0};
-  const Lanes a = lane_min(lane_abs(x), one);
-  const Lanes p = ((((((-0.0012624911 * a + 0.0066700901) * a - 0.0170881256) * a + 0.0308918810) * a -
-                     0.0501743046) * a + 0.0889789874) * a - 0.2145988016) * a + 1.5707963050;
-  const Lanes r = lane_sqrt(1.0 - a) * p;
-  const Lanes zero{0.0, 0.0};
-  return x < zero ? std::numbers::pi - r : r;
+constexpr bool same_wings() {
+  for (std::size_t e = 0; e < 6; ++e)
+    if (kQualityWings[e][0] != kEdgeWings[e][2] || kQualityWings[e][1] != kEdgeWings[e][3]) return false;
+  return true;
+}
+static_assert(same_wings());
+
+void flatten(const std::array<Vec3, 4>& p, double (&out)[12]) {
+  for (std::size_t c = 0; c < 4; ++c) {
+    out[3 * c] = p[c].x;
+    out[3 * c + 1] = p[c].y;
+    out[3 * c + 2] = p[c].z;
+  }
 }
 
 std::array<double, 2> quality_lanes(const std::array<Vec3, 4>& p, const std::array<Vec3, 4>& q, const QualityWeights& w) {
-  const LaneVec p0 = lane_vec(p[0], q[0]), p1 = lane_vec(p[1], q[1]), p2 = lane_vec(p[2], q[2]), p3 = lane_vec(p[3], q[3]);
-  const LaneVec b = p1 - p0, c = p2 - p0, d = p3 - p0;
-  const Lanes bb = dot(b, b), cc = dot(c, c), dd = dot(d, d);
-  const LaneVec e12 = p2 - p1, e13 = p3 - p1, e23 = p3 - p2;
-  Lanes longest2 = bb;  // std::max of the list: the first largest, left to right
-  for (const Lanes& e : {cc, dd, dot(e12, e12), dot(e13, e13), dot(e23, e23)}) longest2 = lane_max(longest2, e);
-  const LaneVec n1 = cross(d, c), n2 = cross(b, d), n3 = cross(c, b);
-  const Lanes volume6 = -dot(n3, d);
-  const Lanes longest = lane_sqrt(longest2);
-  const auto valid = volume6 > 1e-12 * longest * longest2;
-  const LaneVec sum = (n1 + n2) + n3;
-  const std::array<LaneVec, 4> normal{LaneVec{-sum.x, -sum.y, -sum.z}, n1, n2, n3};
-  std::array<Lanes, 4> inverse_length;
-  Lanes area_sum{0.0, 0.0};
-  for (std::size_t m = 0; m < 4; ++m) {
-    const Lanes length = lane_sqrt(dot(normal[m], normal[m]));
-    area_sum += length;
-    inverse_length[m] = 1.0 / length;
-  }
-  Lanes hi{-2.0, -2.0}, lo{2.0, 2.0};
-  for (const auto& wing : kEdgeWings) {
-    const auto k = static_cast<std::size_t>(wing[2]), l = static_cast<std::size_t>(wing[3]);
-    const Lanes cosine = -dot(normal[k], normal[l]) * inverse_length[k] * inverse_length[l];
-    hi = cosine > hi ? cosine : hi;
-    lo = cosine < lo ? cosine : lo;
-  }
-  Lanes quality = lane_fast_acos(hi) * kDegrees;
-  if (w.max_angle > 0.0) quality = lane_min(quality, w.max_angle * (180.0 - lane_fast_acos(lo) * kDegrees));
-  if (w.radius_ratio > 0.0) {
-    const LaneVec offset = (scaled(bb, n1) + scaled(cc, n2)) + scaled(dd, n3);
-    const Lanes inradius = volume6 / area_sum;
-    const Lanes circumradius = lane_sqrt(dot(offset, offset)) / (2.0 * volume6);
-    quality = lane_min(quality, w.radius_ratio * (3.0 * inradius / circumradius));
-  }
-  return {valid[0] ? quality[0] : kInvalidQuality, valid[1] ? quality[1] : kInvalidQuality};
+  double tets[2][12];
+  flatten(p, tets[0]);
+  flatten(q, tets[1]);
+  std::array<double, 2> out;
+  TwoLaneKernel::run(tets, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality, out.data());
+  return out;
+}
+
+bool four_lanes_available() {
+#if defined(TETPRESS_AVX2_KERNELS)
+  static const bool available = __builtin_cpu_supports("avx2") != 0;
+  return available;
+#else
+  return false;
+#endif
 }
 
 }  // namespace
@@ -198,6 +181,22 @@ double tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, c
 
 std::array<double, 2> tet_quality_pair(const std::array<Vec3, 4>& p, const std::array<Vec3, 4>& q, const QualityWeights& w) {
   return quality_lanes(p, q, w);
+}
+
+std::array<double, 4> tet_quality_quad(const std::array<std::array<Vec3, 4>, 4>& tets, const QualityWeights& w, bool two_lanes) {
+  double flat[4][12];
+  for (std::size_t t = 0; t < 4; ++t) flatten(tets[t], flat[t]);
+  std::array<double, 4> out;
+#if defined(TETPRESS_AVX2_KERNELS)
+  if (!two_lanes && four_lanes_available()) {
+    tet_quality_avx2(flat, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality, out.data());
+    return out;
+  }
+#endif
+  (void)two_lanes;
+  TwoLaneKernel::run(flat, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality, out.data());
+  TwoLaneKernel::run(flat + 2, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality, out.data() + 2);
+  return out;
 }
 
 TetMeasures measure_tet(const std::array<Vec3, 4>& p, const QualityWeights& w) {

@@ -79,7 +79,7 @@ TEST(TetQuality, AgreesWithTheWritersAngles) {
   EXPECT_GT(checked, 1900);
 }
 
-// Two tets at once give the bits of one at a time, for every weighting: random tets of any
+// Two or four tets at once give the bits of one at a time, for every weighting: random tets of any
 // shape and scale (positive, inverted, nearly flat, needles, a repeated corner), in both lanes.
 TEST(TetQuality, PairsGiveTheBitsOfSingleTets) {
   std::mt19937 rng(17);
@@ -106,6 +106,15 @@ TEST(TetQuality, PairsGiveTheBitsOfSingleTets) {
       ASSERT_EQ(std::bit_cast<uint64_t>(pair[0]), std::bit_cast<uint64_t>(qa)) << trial << ": " << pair[0] << " vs " << qa;
       ASSERT_EQ(std::bit_cast<uint64_t>(pair[1]), std::bit_cast<uint64_t>(qb)) << trial << ": " << pair[1] << " vs " << qb;
       (qa == kInvalidQuality ? invalid : valid) += 1;
+      // Four at once (AVX2 lanes where the processor has them, and two pairs), a and b among them.
+      const std::array<std::array<Vec3, 4>, 4> four{b, random_tet(), a, random_tet()};
+      for (const bool two_lanes : {false, true}) {
+        const std::array<double, 4> quad = tet_quality_quad(four, w, two_lanes);
+        for (std::size_t t = 0; t < 4; ++t) {
+          ASSERT_EQ(std::bit_cast<uint64_t>(quad[t]), std::bit_cast<uint64_t>(tet_quality(four[t], w)))
+              << trial << " tet " << t << (two_lanes ? " (two lanes)" : "");
+        }
+      }
     }
   }
   EXPECT_GT(valid, 4000);
