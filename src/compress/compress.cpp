@@ -371,8 +371,8 @@ void Compression::edge_springs() {
       added_[i] = 0;
       minh_[i] = 1.0e300;
     }
-    edge_springs_range(r.begin(), r.end(), topo_.vertex_edges, topo_.edges, x_, v_, rest_, params_.ks, params_.kd, fixed_,
-                       force_);
+    edge_springs_range(r.begin(), r.end(), topo_.vertex_edges, topo_.edges, x_, v_, rest_, params_.ks,
+                       params_.kd, fixed_, force_);
   });
 }
 

@@ -19,8 +19,8 @@ namespace tetpress::compress_detail {
 // operation, and the forces are added in item order, so the result is bitwise the same as the
 // scalar loop's.
 Vec3 edge_force_sum(const int32_t* items, std::size_t count, const std::vector<std::array<int32_t, 2>>& edges,
-                    const std::vector<Vec3>& x, const std::vector<Vec3>& v, const std::vector<double>& rest, double ks,
-                    double kd, KernelWidth width = KernelWidth::widest);
+                    const std::vector<Vec3>& x, const std::vector<Vec3>& v, const std::vector<double>& rest,
+                    double ks, double kd, KernelWidth width = KernelWidth::widest);
 
 // force[i] = edge_force_sum of vertex i's edges (vertex_edges) for every vertex of [i0, i1) that
 // is not fixed; the others are left as they are.

@@ -13,13 +13,14 @@ namespace tetpress::compress_detail {
 
 #if defined(TETPRESS_AVX2_KERNELS)
 // The four-lane kernels (kernels_avx2.cpp); call them only where the processor has AVX2.
-double altitude_range_avx2(std::size_t t0, std::size_t t1, const int32_t* tets, const double* x, const double* h0,
-                           double ks, std::size_t first, double* corner_f, double* tet_minh);
+double altitude_range_avx2(std::size_t t0, std::size_t t1, const int32_t* tets, const double* x,
+                           const double* h0, double ks, std::size_t first, double* corner_f,
+                           double* tet_minh);
 void below_floor_avx2(std::size_t t0, std::size_t t1, const int32_t* tets, const double* x, const double* h0,
                       double fraction, uint8_t* bad);
-void edge_springs_avx2(std::size_t i0, std::size_t i1, const int64_t* start, const int32_t* items, const int32_t* edges,
-                       const double* x, const double* v, const double* rest, double ks, double kd, const uint8_t* fixed,
-                       double* force);
+void edge_springs_avx2(std::size_t i0, std::size_t i1, const int64_t* start, const int32_t* items,
+                       const int32_t* edges, const double* x, const double* v, const double* rest, double ks,
+                       double kd, const uint8_t* fixed, double* force);
 #endif
 
 template <class V>
@@ -46,7 +47,8 @@ static inline V make_lanes(const double (&v)[W]) {
 
 // tet_geometry per lane: the same operations in the same order.
 template <class V, std::size_t W>
-static inline LaneTet<V> lane_tet_geometry(const std::size_t (&tet)[W], const int32_t* tets, const double* x) {
+static inline LaneTet<V> lane_tet_geometry(const std::size_t (&tet)[W], const int32_t* tets,
+                                           const double* x) {
   V px[4], py[4], pz[4];
   for (std::size_t c = 0; c < 4; ++c) {
     double cx[W], cy[W], cz[W];
@@ -164,8 +166,8 @@ static double altitude_range_body(std::size_t t0, std::size_t t1, const int32_t*
 
 // below_floor_range (altitude_kernel.hpp) W tets at a time.
 template <class V, std::size_t W>
-static void below_floor_body(std::size_t t0, std::size_t t1, const int32_t* tets, const double* x, const double* h0,
-                             double fraction, uint8_t* bad) {
+static void below_floor_body(std::size_t t0, std::size_t t1, const int32_t* tets, const double* x,
+                             const double* h0, double fraction, uint8_t* bad) {
   for (std::size_t b = t0; b < t1; b += W) {
     const std::size_t lanes = t1 - b < W ? t1 - b : W;
     std::size_t tet[W];
@@ -188,8 +190,9 @@ static void below_floor_body(std::size_t t0, std::size_t t1, const int32_t* tets
 // edge's force has the same bits in a lane as alone (edge_force), and they are added in item
 // order, so any width gives the same sum. out: 3 doubles.
 template <class V, std::size_t W, class Ops>
-static inline void edge_force_sum_body(const int32_t* items, std::size_t count, const int32_t* edges, const double* x,
-                                       const double* v, const double* rest, double ks, double kd, double* out) {
+static inline void edge_force_sum_body(const int32_t* items, std::size_t count, const int32_t* edges,
+                                       const double* x, const double* v, const double* rest, double ks,
+                                       double kd, double* out) {
   double fx_sum = 0.0, fy_sum = 0.0, fz_sum = 0.0;
   const auto add = [&](int32_t item, double fx, double fy, double fz) {
     if ((item & 1) != 0) {
@@ -221,8 +224,9 @@ static inline void edge_force_sum_body(const int32_t* items, std::size_t count, 
     const V lx = make_lanes<V, W>(dx), ly = make_lanes<V, W>(dy), lz = make_lanes<V, W>(dz);
     const V len = Ops::sqrt(lx * lx + ly * ly + lz * lz);
     const V ux = lx / len, uy = ly / len, uz = lz / len;
-    const V tension = ks * (len - make_lanes<V, W>(x0)) +
-                      kd * (make_lanes<V, W>(dvx) * ux + make_lanes<V, W>(dvy) * uy + make_lanes<V, W>(dvz) * uz);
+    const V tension =
+        ks * (len - make_lanes<V, W>(x0)) +
+        kd * (make_lanes<V, W>(dvx) * ux + make_lanes<V, W>(dvy) * uy + make_lanes<V, W>(dvz) * uz);
     const V minus = -tension;
     const V zero{};
     const V fx = len > 0.0 ? minus * ux : zero;  // edge_force: no force on a null edge
@@ -243,7 +247,8 @@ static inline void edge_force_sum_body(const int32_t* items, std::size_t count, 
       continue;
     }
     const double ux = dx / len, uy = dy / len, uz = dz / len;
-    const double tension = ks * (len - rest[e]) + kd * ((va[0] - vb[0]) * ux + (va[1] - vb[1]) * uy + (va[2] - vb[2]) * uz);
+    const double tension =
+        ks * (len - rest[e]) + kd * ((va[0] - vb[0]) * ux + (va[1] - vb[1]) * uy + (va[2] - vb[2]) * uz);
     add(items[s], -tension * ux, -tension * uy, -tension * uz);
   }
   out[0] = fx_sum;
@@ -255,12 +260,12 @@ static inline void edge_force_sum_body(const int32_t* items, std::size_t count, 
 // start, items), into force (3 doubles per vertex).
 template <class V, std::size_t W, class Ops>
 static void edge_springs_body(std::size_t i0, std::size_t i1, const int64_t* start, const int32_t* items,
-                              const int32_t* edges, const double* x, const double* v, const double* rest, double ks,
-                              double kd, const uint8_t* fixed, double* force) {
+                              const int32_t* edges, const double* x, const double* v, const double* rest,
+                              double ks, double kd, const uint8_t* fixed, double* force) {
   for (std::size_t i = i0; i < i1; ++i) {
     if (fixed[i] != 0) continue;
-    edge_force_sum_body<V, W, Ops>(items + start[i], static_cast<std::size_t>(start[i + 1] - start[i]), edges, x, v,
-                                   rest, ks, kd, force + 3 * i);
+    edge_force_sum_body<V, W, Ops>(items + start[i], static_cast<std::size_t>(start[i + 1] - start[i]), edges,
+                                   x, v, rest, ks, kd, force + 3 * i);
   }
 }
 

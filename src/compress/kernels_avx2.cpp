@@ -15,13 +15,16 @@ namespace {
 typedef double FourLanes __attribute__((vector_size(4 * sizeof(double))));
 
 struct FourLaneOps {
-  static FourLanes sqrt(FourLanes a) { return reinterpret_cast<FourLanes>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(a))); }
+  static FourLanes sqrt(FourLanes a) {
+    return reinterpret_cast<FourLanes>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(a)));
+  }
 };
 
 }  // namespace
 
-double altitude_range_avx2(std::size_t t0, std::size_t t1, const int32_t* tets, const double* x, const double* h0,
-                           double ks, std::size_t first, double* corner_f, double* tet_minh) {
+double altitude_range_avx2(std::size_t t0, std::size_t t1, const int32_t* tets, const double* x,
+                           const double* h0, double ks, std::size_t first, double* corner_f,
+                           double* tet_minh) {
   return altitude_range_body<FourLanes, 4, FourLaneOps>(t0, t1, tets, x, h0, ks, first, corner_f, tet_minh);
 }
 
@@ -30,9 +33,9 @@ void below_floor_avx2(std::size_t t0, std::size_t t1, const int32_t* tets, const
   below_floor_body<FourLanes, 4>(t0, t1, tets, x, h0, fraction, bad);
 }
 
-void edge_springs_avx2(std::size_t i0, std::size_t i1, const int64_t* start, const int32_t* items, const int32_t* edges,
-                       const double* x, const double* v, const double* rest, double ks, double kd, const uint8_t* fixed,
-                       double* force) {
+void edge_springs_avx2(std::size_t i0, std::size_t i1, const int64_t* start, const int32_t* items,
+                       const int32_t* edges, const double* x, const double* v, const double* rest, double ks,
+                       double kd, const uint8_t* fixed, double* force) {
   edge_springs_body<FourLanes, 4, FourLaneOps>(i0, i1, start, items, edges, x, v, rest, ks, kd, fixed, force);
 }
 

@@ -256,7 +256,8 @@ DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams
       // edge costs quality, not validity (one end halts in the compression). Each pass forces
       // the deeper ends in, which can mark others next to them: on a thin part the chain may
       // outlast the passes (ogre -l 15: 1 left after 32), and failing there was worse.
-      if (ev.counts.internal_marked_edges + ev.counts.nonmanifold_edges + ev.counts.nonmanifold_vertices == 0) {
+      if (ev.counts.internal_marked_edges + ev.counts.nonmanifold_edges + ev.counts.nonmanifold_vertices ==
+          0) {
         stats.collapsing_edges_left = ev.counts.collapsing_edges;
         break;
       }

@@ -73,7 +73,8 @@ bool plan_edge_removal(const TetTopology& topology, const std::vector<Vec3>& x, 
           continue;
         }
         const auto [hi, hk, hj] = held;
-        const auto q = tet_quality_quad({above_tet(hi, hk, hj), below_tet(hi, hk, hj), above_tet(i, k, j), below_tet(i, k, j)}, weight);
+        const auto q = tet_quality_quad(
+            {above_tet(hi, hk, hj), below_tet(hi, hk, hj), above_tet(i, k, j), below_tet(i, k, j)}, weight);
         keep(hi, hk, hj, q[0], q[1]);
         keep(i, k, j, q[2], q[3]);
         holding = false;

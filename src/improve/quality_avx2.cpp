@@ -14,7 +14,9 @@ namespace {
 typedef double FourLanes __attribute__((vector_size(4 * sizeof(double))));
 
 struct FourLaneOps {
-  static FourLanes sqrt(FourLanes a) { return reinterpret_cast<FourLanes>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(a))); }
+  static FourLanes sqrt(FourLanes a) {
+    return reinterpret_cast<FourLanes>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(a)));
+  }
   static FourLanes abs(FourLanes a) {
     return reinterpret_cast<FourLanes>(_mm256_andnot_pd(_mm256_set1_pd(-0.0), reinterpret_cast<__m256d>(a)));
   }
@@ -22,8 +24,8 @@ struct FourLaneOps {
 
 }  // namespace
 
-void tet_quality_avx2(const double (*tets)[12], double max_angle, double radius_ratio, double pi, double degrees,
-                      double invalid, double* out) {
+void tet_quality_avx2(const double (*tets)[12], double max_angle, double radius_ratio, double pi,
+                      double degrees, double invalid, double* out) {
   QualityKernel<FourLanes, 4, FourLaneOps>::run(tets, max_angle, radius_ratio, pi, degrees, invalid, out);
 }
 

@@ -11,8 +11,8 @@ namespace tetpress::improve_detail {
 
 #if defined(TETPRESS_AVX2_KERNELS)
 // The four-tet kernel (quality_avx2.cpp); call it only where the processor has AVX2.
-void tet_quality_avx2(const double (*tets)[12], double max_angle, double radius_ratio, double pi, double degrees,
-                      double invalid, double* out);
+void tet_quality_avx2(const double (*tets)[12], double max_angle, double radius_ratio, double pi,
+                      double degrees, double invalid, double* out);
 #endif
 
 // The wing corners (k, l) of the six edges: tet_quality.hpp's kEdgeWings[e][2], [3].
@@ -48,8 +48,10 @@ struct QualityKernel {
   static V fast_acos(V x, double pi) {
     const V one = V{} + 1.0;
     const V a = min(Ops::abs(x), one);
+    // clang-format off
     const V p = ((((((-0.0012624911 * a + 0.0066700901) * a - 0.0170881256) * a + 0.0308918810) * a -
                    0.0501743046) * a + 0.0889789874) * a - 0.2145988016) * a + 1.5707963050;
+    // clang-format on
     const V r = Ops::sqrt(1.0 - a) * p;
     const V zero{};
     return x < zero ? pi - r : r;

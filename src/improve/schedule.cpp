@@ -84,9 +84,10 @@ Schedule::Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const I
   quality_.resize(topology_.slot_count());
   std::vector<int32_t> all(quality_.size());
   std::iota(all.begin(), all.end(), 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, all.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    set_qualities(std::span<const int32_t>(all).subspan(r.begin(), r.size()));
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, all.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      set_qualities(std::span<const int32_t>(all).subspan(r.begin(), r.size()));
+                    });
   for (std::size_t t = 0; t < quality_.size(); ++t)
     if (quality_[t] < params_.target_quality_deg) worklist_.push_back(static_cast<int32_t>(t));
 }
@@ -100,11 +101,13 @@ double Schedule::quality_of_slot(int32_t t) const {
 void Schedule::set_qualities(std::span<const int32_t> slots) {
   const auto corners = [&](int32_t t) {
     const Tet& k = topology_.tet(t);
-    return std::array<Vec3, 4>{positions_[at(k[0])], positions_[at(k[1])], positions_[at(k[2])], positions_[at(k[3])]};
+    return std::array<Vec3, 4>{positions_[at(k[0])], positions_[at(k[1])], positions_[at(k[2])],
+                               positions_[at(k[3])]};
   };
   std::size_t i = 0;
   for (; i + 3 < slots.size(); i += 4) {
-    const auto four = tet_quality_quad({corners(slots[i]), corners(slots[i + 1]), corners(slots[i + 2]), corners(slots[i + 3])}, weights_);
+    const auto four = tet_quality_quad(
+        {corners(slots[i]), corners(slots[i + 1]), corners(slots[i + 2]), corners(slots[i + 3])}, weights_);
     for (std::size_t j = 0; j < 4; ++j) quality_[at(slots[i + j])] = four[j];
   }
   for (; i < slots.size(); ++i) quality_[at(slots[i])] = quality_of_slot(slots[i]);
@@ -255,8 +258,7 @@ int64_t Schedule::smooth_worklist() {
         const int32_t v = vertices[i];
         const SmoothingVertex sv{v, roles_[at(v)], pending_[at(v)] != 0};
         moves[i] = smooth_vertex(world, sv, stars[i], smoothing_, scratch).moves;
-        if (moves[i] > 0)
-          set_qualities(stars[i]);
+        if (moves[i] > 0) set_qualities(stars[i]);
       }
     });
     // Stamps after the batch: the neighbours of different vertices of a batch may coincide.
@@ -456,7 +458,8 @@ double Schedule::lowest_quality(const std::vector<int32_t>& slots, bool stored) 
   };
   std::size_t i = 0;
   for (; i + 3 < slots.size(); i += 4) {
-    const auto four = tet_quality_quad({corners(slots[i]), corners(slots[i + 1]), corners(slots[i + 2]), corners(slots[i + 3])}, weights_);
+    const auto four = tet_quality_quad(
+        {corners(slots[i]), corners(slots[i + 1]), corners(slots[i + 2]), corners(slots[i + 3])}, weights_);
     lowest = std::min(std::min(lowest, four[0]), four[1]);
     lowest = std::min(std::min(lowest, four[2]), four[3]);
   }

@@ -34,9 +34,11 @@ double star_quality(const SmoothingWorld& w, int32_t v, std::span<const int32_t>
   double q = std::numeric_limits<double>::infinity();
   std::size_t i = 0;
   for (; i + 3 < star.size(); i += 4) {
-    const auto four = tet_quality_quad({corners_with(w, w.topology.tet(star[i]), v, y), corners_with(w, w.topology.tet(star[i + 1]), v, y),
-                                        corners_with(w, w.topology.tet(star[i + 2]), v, y), corners_with(w, w.topology.tet(star[i + 3]), v, y)},
-                                       weight);
+    const auto four = tet_quality_quad(
+        {corners_with(w, w.topology.tet(star[i]), v, y), corners_with(w, w.topology.tet(star[i + 1]), v, y),
+         corners_with(w, w.topology.tet(star[i + 2]), v, y),
+         corners_with(w, w.topology.tet(star[i + 3]), v, y)},
+        weight);
     q = std::min(std::min(q, four[0]), four[1]);
     if (q <= bound) return q;
     q = std::min(std::min(q, four[2]), four[3]);
@@ -133,8 +135,10 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
   double fx = std::numeric_limits<double>::infinity();
   std::size_t four_end = 0;
   for (; four_end + 3 < star.size(); four_end += 4) {
-    const auto four = tet_quality_quad({corners_with(w, w.topology.tet(star[four_end]), v, x), corners_with(w, w.topology.tet(star[four_end + 1]), v, x),
-                                        corners_with(w, w.topology.tet(star[four_end + 2]), v, x), corners_with(w, w.topology.tet(star[four_end + 3]), v, x)},
+    const auto four = tet_quality_quad({corners_with(w, w.topology.tet(star[four_end]), v, x),
+                                        corners_with(w, w.topology.tet(star[four_end + 1]), v, x),
+                                        corners_with(w, w.topology.tet(star[four_end + 2]), v, x),
+                                        corners_with(w, w.topology.tet(star[four_end + 3]), v, x)},
                                        params.weight);
     s.quality.insert(s.quality.end(), four.begin(), four.end());
   }

@@ -152,12 +152,14 @@ void flatten(const std::array<Vec3, 4>& p, double (&out)[12]) {
   }
 }
 
-std::array<double, 2> quality_lanes(const std::array<Vec3, 4>& p, const std::array<Vec3, 4>& q, const QualityWeights& w) {
+std::array<double, 2> quality_lanes(const std::array<Vec3, 4>& p, const std::array<Vec3, 4>& q,
+                                    const QualityWeights& w) {
   double tets[2][12];
   flatten(p, tets[0]);
   flatten(q, tets[1]);
   std::array<double, 2> out;
-  TwoLaneKernel::run(tets, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality, out.data());
+  TwoLaneKernel::run(tets, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality,
+                     out.data());
   return out;
 }
 
@@ -183,19 +185,23 @@ std::array<double, 2> tet_quality_pair(const std::array<Vec3, 4>& p, const std::
   return quality_lanes(p, q, w);
 }
 
-std::array<double, 4> tet_quality_quad(const std::array<std::array<Vec3, 4>, 4>& tets, const QualityWeights& w, bool two_lanes) {
+std::array<double, 4> tet_quality_quad(const std::array<std::array<Vec3, 4>, 4>& tets,
+                                       const QualityWeights& w, bool two_lanes) {
   double flat[4][12];
   for (std::size_t t = 0; t < 4; ++t) flatten(tets[t], flat[t]);
   std::array<double, 4> out;
 #if defined(TETPRESS_AVX2_KERNELS)
   if (!two_lanes && four_lanes_available()) {
-    tet_quality_avx2(flat, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality, out.data());
+    tet_quality_avx2(flat, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality,
+                     out.data());
     return out;
   }
 #endif
   (void)two_lanes;
-  TwoLaneKernel::run(flat, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality, out.data());
-  TwoLaneKernel::run(flat + 2, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality, out.data() + 2);
+  TwoLaneKernel::run(flat, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality,
+                     out.data());
+  TwoLaneKernel::run(flat + 2, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality,
+                     out.data() + 2);
   return out;
 }
 

@@ -33,8 +33,8 @@ inline double tet_quality(const std::array<Vec3, 4>& p, const QualityWeights& w)
 std::array<double, 2> tet_quality_pair(const std::array<Vec3, 4>& p, const std::array<Vec3, 4>& q, const QualityWeights& w);
 // tet_quality of four tets at once: four lanes of one AVX2 register where the processor has
 // them (x86-64 builds), else two pairs (also with two_lanes, for the tests). The same bits.
-std::array<double, 4> tet_quality_quad(const std::array<std::array<Vec3, 4>, 4>& tets, const QualityWeights& w,
-                                       bool two_lanes = false);
+std::array<double, 4> tet_quality_quad(const std::array<std::array<Vec3, 4>, 4>& tets,
+                                       const QualityWeights& w, bool two_lanes = false);
 
 // q with the smallest and largest dihedral angles (degrees, to about 1e-6 degrees: as
 // ../shared/tools/tetquality's to its printed digits); an invalid tet gets them from the exact

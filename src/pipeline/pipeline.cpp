@@ -653,8 +653,9 @@ class PipelineRun {
     spdlog::info("dmesh: {} tets, {} enveloped and {} marked vertices, {} passes", dmesh.stats.tets,
                  dmesh.stats.enveloped, dmesh.stats.marked, dmesh.stats.passes);
     if (dmesh.stats.collapsing_edges_left > 0) {
-      spdlog::warn("dmesh: {} collapsing edges left after {} passes (an end of each may halt in the compression)",
-                   dmesh.stats.collapsing_edges_left, dmesh.stats.passes);
+      spdlog::warn(
+          "dmesh: {} collapsing edges left after {} passes (an end of each may halt in the compression)",
+          dmesh.stats.collapsing_edges_left, dmesh.stats.passes);
     }
     return dmesh;
   }

@@ -70,59 +70,63 @@ constexpr KernelWidth kWidths[] = {KernelWidth::two, KernelWidth::widest};
 
 TEST(CompressKernels, AltitudeRangeEqualsTheScalarSprings) {
   for (const KernelWidth width : kWidths)
-  for (const std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{5}, std::size_t{301}}) {
-    const RandomTets r = random_tets(count, false, 7);
-    const double ks = 1.3;
-    // The whole range into a buffer from tet 0, and a part of it into a buffer from its first.
-    for (const std::size_t t0 : {std::size_t{0}, count / 3}) {
-      std::vector<Vec3> corner_f(4 * (count - t0));
-      std::vector<double> tet_minh(count - t0);
-      const double ratio = altitude_range(t0, count, r.tets, r.x, r.h0, ks, t0, corner_f.data(), tet_minh.data(), width);
-      double expected_ratio = 1.0e300;
-      for (std::size_t t = t0; t < count; ++t) {
-        const auto& c = r.tets[t];
-        const auto at = [&](int k) { return r.x[static_cast<std::size_t>(c[static_cast<std::size_t>(k)])]; };
-        const TetGeometry g = tet_geometry(at(0), at(1), at(2), at(3));
-        ASSERT_GT(g.vol6, 0.0);
-        const auto f = altitude_forces(g, r.h0[t], ks, true);
-        double nmax = 0.0;
-        for (std::size_t k = 0; k < 4; ++k) {
-          expect_same_bits(corner_f[4 * (t - t0) + k], f[k]);
-          const double n2 = squared_norm(g.n[k]);
-          nmax = std::max(nmax, n2);
-          expected_ratio = std::min(expected_ratio, g.vol6 / (std::sqrt(n2) * r.h0[t][k]));
+    for (const std::size_t count :
+         {std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{5}, std::size_t{301}}) {
+      const RandomTets r = random_tets(count, false, 7);
+      const double ks = 1.3;
+      // The whole range into a buffer from tet 0, and a part of it into a buffer from its first.
+      for (const std::size_t t0 : {std::size_t{0}, count / 3}) {
+        std::vector<Vec3> corner_f(4 * (count - t0));
+        std::vector<double> tet_minh(count - t0);
+        const double ratio =
+            altitude_range(t0, count, r.tets, r.x, r.h0, ks, t0, corner_f.data(), tet_minh.data(), width);
+        double expected_ratio = 1.0e300;
+        for (std::size_t t = t0; t < count; ++t) {
+          const auto& c = r.tets[t];
+          const auto at = [&](int k) {
+            return r.x[static_cast<std::size_t>(c[static_cast<std::size_t>(k)])];
+          };
+          const TetGeometry g = tet_geometry(at(0), at(1), at(2), at(3));
+          ASSERT_GT(g.vol6, 0.0);
+          const auto f = altitude_forces(g, r.h0[t], ks, true);
+          double nmax = 0.0;
+          for (std::size_t k = 0; k < 4; ++k) {
+            expect_same_bits(corner_f[4 * (t - t0) + k], f[k]);
+            const double n2 = squared_norm(g.n[k]);
+            nmax = std::max(nmax, n2);
+            expected_ratio = std::min(expected_ratio, g.vol6 / (std::sqrt(n2) * r.h0[t][k]));
+          }
+          EXPECT_EQ(bits(tet_minh[t - t0]), bits(g.vol6 / std::sqrt(nmax)));
         }
-        EXPECT_EQ(bits(tet_minh[t - t0]), bits(g.vol6 / std::sqrt(nmax)));
+        EXPECT_EQ(bits(ratio), bits(expected_ratio));
       }
-      EXPECT_EQ(bits(ratio), bits(expected_ratio));
     }
-  }
 }
 
 TEST(CompressKernels, FloorTestEqualsTheScalarTest) {
   for (const KernelWidth width : kWidths)
-  for (const double fraction : {0.3, 0.4, 0.5}) {
-    const std::size_t count = 401;
-    const RandomTets r = random_tets(count, true, 11);
-    std::vector<uint8_t> bad(count, 7);
-    below_floor_range(0, count, r.tets, r.x, r.h0, fraction, bad, width);
-    int flagged = 0;
-    for (std::size_t t = 0; t < count; ++t) {
-      const auto& c = r.tets[t];
-      const auto at = [&](int k) { return r.x[static_cast<std::size_t>(c[static_cast<std::size_t>(k)])]; };
-      const TetGeometry g = tet_geometry(at(0), at(1), at(2), at(3));
-      bool expected = !(g.vol6 > 0.0);
-      for (std::size_t k = 0; k < 4; ++k) {
-        const double floor_h = fraction * r.h0[t][k];
-        expected = expected || g.vol6 * g.vol6 < floor_h * floor_h * squared_norm(g.n[k]);
+    for (const double fraction : {0.3, 0.4, 0.5}) {
+      const std::size_t count = 401;
+      const RandomTets r = random_tets(count, true, 11);
+      std::vector<uint8_t> bad(count, 7);
+      below_floor_range(0, count, r.tets, r.x, r.h0, fraction, bad, width);
+      int flagged = 0;
+      for (std::size_t t = 0; t < count; ++t) {
+        const auto& c = r.tets[t];
+        const auto at = [&](int k) { return r.x[static_cast<std::size_t>(c[static_cast<std::size_t>(k)])]; };
+        const TetGeometry g = tet_geometry(at(0), at(1), at(2), at(3));
+        bool expected = !(g.vol6 > 0.0);
+        for (std::size_t k = 0; k < 4; ++k) {
+          const double floor_h = fraction * r.h0[t][k];
+          expected = expected || g.vol6 * g.vol6 < floor_h * floor_h * squared_norm(g.n[k]);
+        }
+        EXPECT_EQ(bad[t], expected ? 1 : 0) << "tet " << t;
+        flagged += expected ? 1 : 0;
       }
-      EXPECT_EQ(bad[t], expected ? 1 : 0) << "tet " << t;
-      flagged += expected ? 1 : 0;
+      // Both answers occur often (flat and inverted tets are always below).
+      EXPECT_GT(flagged, 100);
+      EXPECT_LT(flagged, 390);
     }
-    // Both answers occur often (flat and inverted tets are always below).
-    EXPECT_GT(flagged, 100);
-    EXPECT_LT(flagged, 390);
-  }
 }
 
 TEST(CompressKernels, EdgeForceSumEqualsTheScalarSum) {
@@ -188,7 +192,8 @@ TEST(CompressKernels, EdgeForceSumEqualsTheScalarSum) {
       }
       const auto b = static_cast<std::size_t>(vertex_edges.start[i]);
       const auto count = static_cast<std::size_t>(vertex_edges.start[i + 1]) - b;
-      expect_same_bits(force[i], edge_force_sum(vertex_edges.item.data() + b, count, edges, x, v, rest, ks, kd, KernelWidth::two));
+      expect_same_bits(force[i], edge_force_sum(vertex_edges.item.data() + b, count, edges, x, v, rest, ks,
+                                                kd, KernelWidth::two));
     }
   }
 }
