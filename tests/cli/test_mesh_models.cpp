@@ -3,6 +3,9 @@
 // dihedral angles, and agreement of tetpress's own report with the evaluator.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "support/run_cli.hpp"
@@ -134,6 +137,8 @@ struct DirtyCase {
   std::string name;
   std::string input;            // under the data directory, or "holes:MODEL" (3 holes of 4% cut from single/MODEL.obj)
   double max_input_to_mesh = 1.0;  // finest edges; more where triangles lie inside the solid
+  std::vector<std::string> size{"-e", "1%"};
+  double max_dihedral_deg = 131.0;
 };
 
 void mesh_dirty_and_judge(const DirtyCase& c) {
@@ -156,8 +161,10 @@ void mesh_dirty_and_judge(const DirtyCase& c) {
   EXPECT_NE(refused.err.find("--allow-"), std::string::npos) << refused.err;
   EXPECT_FALSE(std::filesystem::exists(out));
 
-  const ProcessResult run = run_tetpress({input, "-o", out.string(), "--report", report_path.string(), "-q", "-e", "1%",
-                                          "--allow-open", "--allow-self-intersections"});
+  std::vector<std::string> args{input, "-o", out.string(), "--report", report_path.string(), "-q",
+                                "--allow-open", "--allow-self-intersections"};
+  args.insert(args.end(), c.size.begin(), c.size.end());
+  const ProcessResult run = run_tetpress(args);
   ASSERT_EQ(run.exit_status, 0) << run.err;
   const nlohmann::json report = nlohmann::json::parse(slurp(report_path));
   EXPECT_TRUE(report["winding_solid"]["used"].get<bool>());
@@ -172,7 +179,7 @@ void mesh_dirty_and_judge(const DirtyCase& c) {
   const nlohmann::json q = nlohmann::json::parse(judged.out);
   expect_valid_and_conforming(q);
   EXPECT_GE(q["min_dihedral_deg"].get<double>(), 24.0);
-  EXPECT_LE(q["max_dihedral_deg"].get<double>(), 131.0);
+  EXPECT_LE(q["max_dihedral_deg"].get<double>(), c.max_dihedral_deg);
   // No spurious solid; every input triangle (but those inside the solid) covered.
   const double mesh_to_input = q["distance"]["mesh_to_ref"]["hausdorff"].get<double>() / finest_edge;
   const double input_to_mesh = q["distance"]["ref_to_mesh"]["hausdorff"].get<double>() / finest_edge;
@@ -212,11 +219,14 @@ INSTANTIATE_TEST_SUITE_P(OnePercent, MeshDirty,
                          dirty_name);
 
 // Larger ones (25-140 s each): `ctest -L slow`. Ogre's inner parts lie up to 5 finest edges
-// inside its solid.
+// inside its solid. Ogre at -l 15 (1.08M tets) ends its d-mesh passes with a collapsing edge
+// left, which failed the run before such edges were accepted at the pass limit (24.66..131.12
+// degrees then).
 class MeshDirtyFine : public ::testing::TestWithParam<DirtyCase> {};
 TEST_P(MeshDirtyFine, GiveTheSolidTheyEnclose) { mesh_dirty_and_judge(GetParam()); }
 INSTANTIATE_TEST_SUITE_P(OnePercent, MeshDirtyFine,
                          ::testing::Values(DirtyCase{"beast", "dirty/beast.obj", 1.5}, DirtyCase{"ogre", "dirty/ogre.obj", 5.5},
+                                           DirtyCase{"ogre_l15", "dirty/ogre.obj", 5.5, {"-l", "15"}, 131.5},
                                            DirtyCase{"fandisk_holes", "holes:fandisk"}, DirtyCase{"homer_holes", "holes:homer"}),
                          dirty_name);
 
