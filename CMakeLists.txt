@@ -50,6 +50,17 @@ function(tetpress_stage name)
   target_link_libraries(tetpress_${name} PUBLIC tetpress_flags ${ARG_DEPS})
 endfunction()
 
+# tetpress_avx2_source(TARGET FILE): on x86-64, FILE joins TARGET compiled for AVX2 without FMA
+# (a fused multiply-add would round differently from the SSE2 kernels), and TARGET gets
+# TETPRESS_AVX2_KERNELS; its kernels are chosen at run time (cpu_has_avx2, core/lanes.hpp).
+function(tetpress_avx2_source target file)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+    target_sources(${target} PRIVATE ${file})
+    set_source_files_properties(${file} PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+    target_compile_definitions(${target} PRIVATE TETPRESS_AVX2_KERNELS)
+  endif()
+endfunction()
+
 add_subdirectory(src)
 
 # The library: every stage in one link target.

@@ -41,8 +41,7 @@ double* flat(std::vector<Vec3>& x) {
 
 bool wide_kernels_available() {
 #if defined(TETPRESS_AVX2_KERNELS)
-  static const bool available = __builtin_cpu_supports("avx2") != 0;
-  return available;
+  return cpu_has_avx2();
 #else
   return false;
 #endif

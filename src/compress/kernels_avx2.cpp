@@ -1,26 +1,14 @@
 // The compression's kernels four tets or edges at a time in AVX2 registers. This file alone is
 // compiled with -mavx2 (no FMA: the same roundings as the two-lane kernels); it includes
-// nothing but the kernel bodies, so no inline function compiled for AVX2 can stand in for
-// another file's copy on a processor without it.
-#include <immintrin.h>
-
+// nothing but the kernel bodies and the four-lane type, so no inline function compiled for
+// AVX2 can stand in for another file's copy on a processor without it.
 #include <cstddef>
 #include <cstdint>
 
 #include "compress/kernel_body.hpp"
+#include "core/four_lanes_avx2.hpp"
 
 namespace tetpress::compress_detail {
-namespace {
-
-typedef double FourLanes __attribute__((vector_size(4 * sizeof(double))));
-
-struct FourLaneOps {
-  static FourLanes sqrt(FourLanes a) {
-    return reinterpret_cast<FourLanes>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(a)));
-  }
-};
-
-}  // namespace
 
 double altitude_range_avx2(std::size_t t0, std::size_t t1, const int32_t* tets, const double* x,
                            const double* h0, double ks, std::size_t first, double* corner_f,

@@ -15,6 +15,17 @@ namespace tetpress {
 constexpr std::size_t kLanes = 2;
 typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
 
+// Whether the processor has AVX2 (asked once; false off x86-64): the kernels built for it
+// (tetpress_avx2_source) may run.
+inline bool cpu_has_avx2() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  static const bool has = __builtin_cpu_supports("avx2") != 0;
+  return has;
+#else
+  return false;
+#endif
+}
+
 // std::max and std::min per lane.
 inline Lanes lane_max(Lanes a, Lanes b) { return a < b ? b : a; }
 inline Lanes lane_min(Lanes a, Lanes b) { return b < a ? b : a; }

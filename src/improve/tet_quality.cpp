@@ -163,15 +163,6 @@ std::array<double, 2> quality_lanes(const std::array<Vec3, 4>& p, const std::arr
   return out;
 }
 
-bool four_lanes_available() {
-#if defined(TETPRESS_AVX2_KERNELS)
-  static const bool available = __builtin_cpu_supports("avx2") != 0;
-  return available;
-#else
-  return false;
-#endif
-}
-
 }  // namespace
 
 double tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const QualityWeights& w) {
@@ -191,7 +182,7 @@ std::array<double, 4> tet_quality_quad(const std::array<std::array<Vec3, 4>, 4>&
   for (std::size_t t = 0; t < 4; ++t) flatten(tets[t], flat[t]);
   std::array<double, 4> out;
 #if defined(TETPRESS_AVX2_KERNELS)
-  if (!two_lanes && four_lanes_available()) {
+  if (!two_lanes && cpu_has_avx2()) {
     tet_quality_avx2(flat, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality,
                      out.data());
     return out;
