@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "tetpress/edge_key.hpp"
 #include "tetpress/geometry.hpp"
 
 namespace tetpress {
@@ -17,12 +18,6 @@ using Tet = std::array<int32_t, 4>;
 
 // The six edges of a tet as pairs of its corners; an edge index below is one of these.
 constexpr std::array<std::array<int, 2>, 6> kTetEdges = {{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
-
-// An edge as one number: the smaller vertex index in the high half.
-inline uint64_t edge_key(int32_t a, int32_t b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
-}
 
 // The index in kTetEdges of the strictly longest edge of `tet`, -1 on a tie. For a BMT tet it
 // is the refinement edge: in each of the three Maubach shapes the refinement edge is the unique

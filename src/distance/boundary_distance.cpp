@@ -13,6 +13,7 @@
 #include "distance/bvh.hpp"
 #include "distance/model_check.hpp"
 #include "tetpress/distance.hpp"
+#include "tetpress/edge_key.hpp"
 
 namespace tetpress {
 namespace {
@@ -128,9 +129,7 @@ struct BoundaryDistance::Impl {
     std::vector<std::pair<uint64_t, int32_t>> slots(3 * n);
     for (std::size_t t = 0; t < n; ++t) {
       for (int k = 0; k < 3; ++k) {
-        const auto u = static_cast<uint32_t>(triangles[t][k]);
-        const auto w = static_cast<uint32_t>(triangles[t][(k + 1) % 3]);
-        const uint64_t key = (uint64_t{std::min(u, w)} << 32) | std::max(u, w);
+        const uint64_t key = edge_key(triangles[t][k], triangles[t][(k + 1) % 3]);
         slots[3 * t + k] = {key, static_cast<int32_t>(3 * t + k)};
       }
     }

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "distance/bvh.hpp"
+#include "tetpress/edge_key.hpp"
 #include "tetpress/errors.hpp"
 
 namespace tetpress {
@@ -95,7 +96,7 @@ JunctionCurves::JunctionCurves(const BoundaryModel& model) {
     }
   }
 
-  // Every triangle edge once per triangle: (lower << 32 | higher, regions), then merged.
+  // Every triangle edge once per triangle: (edge_key, regions), then merged.
   std::vector<std::pair<uint64_t, RegionMask>> edges;
   edges.reserve(3 * model.triangles.size());
   for (std::size_t t = 0; t < model.triangles.size(); ++t) {
@@ -106,9 +107,7 @@ JunctionCurves::JunctionCurves(const BoundaryModel& model) {
       const int32_t u = rep[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
       const int32_t w = rep[static_cast<std::size_t>(tri[static_cast<std::size_t>((k + 1) % 3)])];
       if (u == w) continue;
-      const auto lo = static_cast<uint64_t>(std::min(u, w));
-      const auto hi = static_cast<uint64_t>(std::max(u, w));
-      edges.emplace_back(lo << 32 | hi, m);
+      edges.emplace_back(edge_key(u, w), m);
     }
   }
   std::sort(edges.begin(), edges.end());
@@ -117,8 +116,7 @@ JunctionCurves::JunctionCurves(const BoundaryModel& model) {
     std::size_t j = i;
     for (; j < edges.size() && edges[j].first == edges[i].first; ++j) m |= edges[j].second;
     if (std::popcount(m) >= 3) {
-      segment_vertices_.push_back({static_cast<int32_t>(edges[i].first >> 32),
-                                   static_cast<int32_t>(edges[i].first & 0xffffffffu)});
+      segment_vertices_.push_back({edge_lo(edges[i].first), edge_hi(edges[i].first)});
       segment_regions_.push_back(m);
     }
     i = j;

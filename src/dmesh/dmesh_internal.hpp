@@ -39,9 +39,9 @@ struct WorkMesh {
 
 using Face = std::array<int32_t, 3>;  // sorted vertex indices
 
+using tetpress::edge_hi;
 using tetpress::edge_key;
-inline int32_t edge_lo(uint64_t key) { return static_cast<int32_t>(key >> 32); }
-inline int32_t edge_hi(uint64_t key) { return static_cast<int32_t>(key & 0xffffffffu); }
+using tetpress::edge_lo;
 
 inline Face sorted_face(int32_t a, int32_t b, int32_t c) {
   if (a > b) std::swap(a, b);

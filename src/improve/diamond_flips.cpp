@@ -120,8 +120,7 @@ DiamondFlipStats flip_diamonds(TetMesh& mesh, int level, const ImproveParams& pa
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size(), 256), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t k = range.begin(); k != range.end(); ++k) {
       const std::size_t s = runs[k];
-      const auto a = static_cast<int32_t>(spines[s].first >> 32);
-      const auto b = static_cast<int32_t>(spines[s].first & 0xffffffffu);
+      const int32_t a = edge_lo(spines[s].first), b = edge_hi(spines[s].first);
       std::array<int32_t, 4> slot{};
       std::array<Tet, 4> old{};
       for (std::size_t i = 0; i < 4; ++i) {

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "tetpress/edge_key.hpp"
 #include "tetpress/errors.hpp"
 #include "tetpress/union_find.hpp"
 
@@ -24,11 +25,6 @@ struct EdgeUse {
   int8_t direction;
 };
 
-uint64_t edge_key(int32_t a, int32_t b) {
-  const auto lo = static_cast<uint64_t>(std::min(a, b));
-  const auto hi = static_cast<uint64_t>(std::max(a, b));
-  return (lo << 32) | hi;
-}
 
 std::vector<EdgeUse> sorted_edge_uses(const BoundaryModel& model) {
   std::vector<EdgeUse> uses;
