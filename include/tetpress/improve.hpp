@@ -83,8 +83,8 @@ struct ImproveConstraints {
   ConstraintFn target;  // needed when any role is surface or curve, or any vertex pending
   // Per label: the volume its tets should enclose (empty, or 0 for a label: unknown). The
   // last rounds (ImproveParams::last_pending_floor_deg) run only for the pending vertices of
-  // labels whose volume is then off by more than ImproveParams::volume_tolerance (every
-  // pending vertex when this is empty).
+  // labels whose volume is off by more than ImproveParams::volume_tolerance before the round
+  // (every pending vertex when this is empty).
   std::vector<double> label_volume;
 };
 
@@ -129,7 +129,8 @@ struct ImproveParams {
   double pending_floor_deg = 26.0;   // placement keeps the star above min(its quality, this)
   // After the rounds, up to last_rounds more rounds (placement, smoothing, flips without
   // vertex insertion) place the vertices still pending down to this floor (>= pending_floor_deg:
-  // none; tetpress uses them for several regions, see MeshOptions).
+  // none; tetpress uses them for several regions, see MeshOptions), until every label's
+  // volume is within volume_tolerance.
   double last_pending_floor_deg = 26.0;
   int last_rounds = 8;
   double volume_tolerance = 0.005;  // relative, see ImproveConstraints::label_volume

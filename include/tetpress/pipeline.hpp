@@ -63,12 +63,16 @@ struct MeshOptions {
   bool bcc_diamonds = true;
   double bcc_steep_ratio = 0.7;
   ImproveParams improve;
-  // With several regions, where a region's volume is off by more than
-  // improve.volume_tolerance after the improvement rounds, its vertices still short of their
-  // target are placed down to this floor (ImproveParams::last_pending_floor_deg; the floors
-  // there are 20 / 140 degrees): boxes_sphere -l 12 kept its sphere 2.2% short of its volume
-  // without these rounds, 1.0% with them down to 22 degrees, 0.9% down to 21.
+  // With several regions, while a region's volume is off by more than
+  // multi_region_volume_tolerance after the improvement rounds, its vertices still short of
+  // their target are placed down to this floor (ImproveParams::last_pending_floor_deg and
+  // volume_tolerance; the floors there are 20 / 140 degrees): boxes_sphere -l 12 kept its
+  // sphere 2.4% short of its volume without these rounds, 0.9% with them. The tolerance is the
+  // 1% we require, not the 0.5% we aim at: rounds for that aim cost 3-5 degrees where it was
+  // out of reach anyway (boxes_sphere -l 13: 25.46 -> 21.10 degrees for a sphere 0.89% ->
+  // 0.66% short; -l 15 24.75 -> 21.56 for 0.57% -> 0.21%).
   double multi_region_last_pending_floor_deg = 21.0;
+  double multi_region_volume_tolerance = 0.01;
   // The compression stops when this many steps bring fewer arrivals than 0.1% of the marked
   // vertices (CompressParams::stall_steps; 0: as `compress` says); the vertices still on their
   // way are placed by the improvement stage. One region: 10 steps. The last ~60% of the steps

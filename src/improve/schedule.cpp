@@ -186,6 +186,7 @@ std::vector<uint8_t> Schedule::late_placement_vertices() const {
     if (label >= off.size() || off[label] == 0) continue;
     for (const int32_t v : topology_.tet(static_cast<int32_t>(t))) eligible[at(v)] = pending_[at(v)];
   }
+  if (std::none_of(eligible.begin(), eligible.end(), [](uint8_t e) { return e != 0; })) eligible.clear();
   return eligible;
 }
 
@@ -728,25 +729,25 @@ int Schedule::run() {
     }
   }
   // The vertices still short of their target in a region whose volume is off go as far as
-  // the last floor allows, in a few rounds of their own (placement, smoothing, flips).
-  const std::vector<uint8_t> eligible =
-      params_.last_pending_floor_deg < params_.pending_floor_deg && params_.last_rounds > 0 ? late_placement_vertices()
-                                                                                           : std::vector<uint8_t>{};
-  if (!eligible.empty()) {
+  // the last floor allows, in a few rounds of their own (placement, smoothing, flips), until
+  // every region's volume is within the tolerance (checked before each round).
+  const int late_rounds =
+      params_.last_pending_floor_deg < params_.pending_floor_deg ? params_.last_rounds : 0;
+  for (int last = 0; last < late_rounds; ++last) {
+    const std::vector<uint8_t> eligible = late_placement_vertices();
+    if (eligible.empty()) break;
     late_rounds_ = true;  // no vertex insertion: too dear for the tets placement makes
-    for (int last = 0; last < params_.last_rounds; ++last) {
-      ImproveRound round = open_round();
-      {
-        const Stopwatch watch(stats_.placement_seconds);
-        round.placed = place_pending_vertices(params_.last_pending_floor_deg, &eligible);
-      }
-      if (round.placed == 0) break;
-      rebuild_worklist(touched_);
-      smoothing_step(round);
-      flip_step(round);
-      close_round(round);
-      ++rounds;
+    ImproveRound round = open_round();
+    {
+      const Stopwatch watch(stats_.placement_seconds);
+      round.placed = place_pending_vertices(params_.last_pending_floor_deg, &eligible);
     }
+    if (round.placed == 0) break;
+    rebuild_worklist(touched_);
+    smoothing_step(round);
+    flip_step(round);
+    close_round(round);
+    ++rounds;
   }
   // Last resort for the tets still below insertion_below_deg: contraction, then a round of
   // smoothing and flips around what it changed.

@@ -38,7 +38,7 @@ class Schedule {
   // Places the pending vertices (those with eligible[v] != 0 when eligible is given).
   int64_t place_pending_vertices(double floor_deg, const std::vector<uint8_t>* eligible = nullptr);
   // The pending vertices of the labels whose volume is off by more than the tolerance (all
-  // of them without label volumes); empty when none.
+  // of them without label volumes); empty when none is pending.
   std::vector<uint8_t> late_placement_vertices() const;
   int64_t smooth_worklist();
   // The steps of a round, each counted into `round` (smoothing and flips when enabled, the

@@ -807,8 +807,10 @@ class PipelineRun {
     const ImproveConstraints constraints = improve_constraints();
     ImproveParams params = options_.improve;
     params.progress = [&](double fraction) { report(progress_, stage_name("improve"), fraction); };
-    if (stats_.multi_region)
+    if (stats_.multi_region) {
       params.last_pending_floor_deg = std::min(params.last_pending_floor_deg, options_.multi_region_last_pending_floor_deg);
+      params.volume_tolerance = options_.multi_region_volume_tolerance;
+    }
     const std::size_t n = result_.mesh.vertices.size();
     const ImproveResult improved = improve_mesh(result_.mesh, constraints, params);
     if (improved.stats.invalid_after > 0)

@@ -318,11 +318,22 @@ TEST(ImproveModel, FlipsWorkedOutAheadOnSaltdome) {
   EXPECT_EQ(ahead.mesh.tet_region, plain.mesh.tet_region);
 }
 
-// The last rounds place halted vertices the rounds before could not, never below their floor
-// (several regions: boxes_sphere at level 12, where the sphere came out 2.2% short without).
+// The largest relative volume error of a mesh's regions against the model's.
+double worst_region_volume_error(const TetMesh& mesh, const ModelCheck& check) {
+  double worst = 0.0;
+  for (const RegionQuality& region : summarize_quality(mesh).regions)
+    for (const RegionFacts& facts : check.regions)
+      if (facts.id == region.region && facts.enclosed_volume > 0.0)
+        worst = std::max(worst, std::abs(region.volume / facts.enclosed_volume - 1.0));
+  return worst;
+}
+
+// The last rounds place halted vertices the rounds before could not, never below their floor,
+// and only while a region's volume is off by more than the tolerance (several regions:
+// boxes_sphere at level 12, where the sphere came out 2.4% short without).
 TEST(ImproveModel, LastRoundsPlaceMoreDownToTheirFloor) {
   BoundaryModel model = read_boundary_model({std::string(TETPRESS_DATA_DIR) + "/multi/boxes_sphere/multi.json"});
-  check_model(model);
+  const ModelCheck check = check_model(model);
   MeshOptions options;
   options.max_level = 12;
   options.multi_region_last_pending_floor_deg = options.improve.pending_floor_deg;  // none
@@ -335,8 +346,18 @@ TEST(ImproveModel, LastRoundsPlaceMoreDownToTheirFloor) {
   EXPECT_GE(late.stats.improve.min_quality_after_deg, std::min(21.0, without.stats.improve.min_quality_after_deg) - 1e-9);
   const QualitySummary q = summarize_quality(late.mesh);
   EXPECT_EQ(q.n_inverted + q.n_zero_volume + q.n_nonpositive, 0);
+  // The default tolerance (1%) is reached; without the rounds it is not.
+  const double without_error = worst_region_volume_error(without.mesh, check);
+  const double late_error = worst_region_volume_error(late.mesh, check);
+  EXPECT_GT(without_error, options.multi_region_volume_tolerance);
+  EXPECT_LE(late_error, options.multi_region_volume_tolerance);
+  // A tighter tolerance, out of reach here, runs more of them.
+  options.multi_region_volume_tolerance = 0.005;
+  const PipelineResult tighter = run_pipeline(model, options);
+  EXPECT_GT(worst_region_volume_error(tighter.mesh, check), options.multi_region_volume_tolerance);
+  EXPECT_GT(tighter.stats.improve.rounds, late.stats.improve.rounds);
   // Only for regions whose volume is off by more than the tolerance.
-  options.improve.volume_tolerance = 1.0;
+  options.multi_region_volume_tolerance = 1.0;
   const PipelineResult tolerant = run_pipeline(model, options);
   EXPECT_EQ(tolerant.stats.improve.rounds, without.stats.improve.rounds);
   EXPECT_EQ(tolerant.stats.improve.pending_placed, without.stats.improve.pending_placed);
