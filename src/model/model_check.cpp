@@ -72,7 +72,8 @@ void require_valid_indices_and_pairs(const BoundaryModel& model) {
   for (std::size_t t = 0; t < model.triangles.size(); ++t) {
     for (const int32_t v : model.triangles[t]) {
       if (!is_finite(model.vertices[idx(v)]))
-        throw InvalidInput(fmt::format("{}: vertex {} has a non-finite coordinate", model.source, v));
+        throw InvalidInput(
+            fmt::format("{}: vertex {} (counting from 0) has a non-finite coordinate", model.source, v));
     }
   }
 }
@@ -146,9 +147,18 @@ std::vector<std::vector<int32_t>> pinched_vertices_per_region(const BoundaryMode
   return pinched;
 }
 
+// Six times the signed volume of the tetrahedron from `centre` to the triangle: summed over a
+// closed surface, its enclosed volume. The centre of the model's box keeps the terms small,
+// so that no cancellation loses the volume of a model far from the origin.
+double volume6_from(const BoundaryModel& model, const Triangle& tri, const Vec3& centre) {
+  return dot(model.vertices[idx(tri[0])] - centre,
+             cross(model.vertices[idx(tri[1])] - centre, model.vertices[idx(tri[2])] - centre));
+}
+
 ModelCheck describe(const BoundaryModel& model, int64_t dropped) {
   ModelCheck check;
   check.bbox = bounding_box(model);
+  const Vec3 centre = check.bbox.center();
   check.defects.zero_area_triangles_dropped = dropped;
   const std::vector<int32_t> regions = sorted_regions(model);
   std::unordered_map<int32_t, std::size_t> slot;
@@ -168,8 +178,7 @@ ModelCheck describe(const BoundaryModel& model, int64_t dropped) {
     const RegionPair& pair = model.triangle_regions[t];
     ++pair_counts[{pair.from, pair.to}];
     const Triangle& tri = model.triangles[t];
-    const double volume6 = dot(model.vertices[idx(tri[0])],
-                               cross(model.vertices[idx(tri[1])], model.vertices[idx(tri[2])]));
+    const double volume6 = volume6_from(model, tri, centre);
     for (const int32_t region : {pair.from, pair.to}) {
       RegionFacts& facts = check.regions[slot[region]];
       ++facts.boundary_triangles;
@@ -276,24 +285,43 @@ int64_t fix_inside_out_surfaces(BoundaryModel& model, int32_t region, std::vecto
   struct Surface {
     std::vector<int32_t> triangles;
     double volume = 0.0;  // outward from `region`
+    Box3 box;
   };
+  const Vec3 centre = bounding_box(model).center();
   std::vector<Surface> surfaces;
   for (auto& [root, triangles] : by_component) {
-    Surface surface{std::move(triangles), 0.0};
+    Surface surface{std::move(triangles), 0.0, {}};
     for (const int32_t t : surface.triangles) {
       const Triangle& tri = model.triangles[idx(t)];
-      surface.volume += orientation_in(model.triangle_regions[idx(t)], region) *
-                        dot(model.vertices[idx(tri[0])], cross(model.vertices[idx(tri[1])], model.vertices[idx(tri[2])])) / 6.0;
+      surface.volume +=
+          orientation_in(model.triangle_regions[idx(t)], region) * volume6_from(model, tri, centre) / 6.0;
+      for (const int32_t v : tri) surface.box.extend(model.vertices[idx(v)]);
     }
     surfaces.push_back(std::move(surface));
   }
+  // Surface s lies inside `other` when its box does and so do the first corners of up to
+  // kProbes of its triangles spread over it; where they disagree the two surfaces cross (a
+  // self-intersecting model: the solid is their union, and s is no cavity of `other`).
+  constexpr std::size_t kProbes = 16;
+  const auto inside = [&](const Surface& s, const Surface& other) {
+    const bool box_inside = other.box.min.x <= s.box.min.x && other.box.min.y <= s.box.min.y &&
+                            other.box.min.z <= s.box.min.z && s.box.max.x <= other.box.max.x &&
+                            s.box.max.y <= other.box.max.y && s.box.max.z <= other.box.max.z;
+    if (!box_inside) return false;
+    const std::size_t probes = std::min(kProbes, s.triangles.size());
+    for (std::size_t k = 0; k < probes; ++k) {
+      const int32_t t = s.triangles[k * s.triangles.size() / probes];
+      const Vec3& probe = model.vertices[idx(model.triangles[idx(t)][0])];
+      if (std::abs(winding_number(model, other.triangles, probe)) <= 0.5) return false;
+    }
+    return true;
+  };
   int64_t flipped = 0;
   for (std::size_t s = 0; s < surfaces.size(); ++s) {
-    const Vec3 probe = model.vertices[idx(model.triangles[idx(surfaces[s].triangles.front())][0])];
     int depth = 0;
     for (std::size_t other = 0; other < surfaces.size(); ++other) {
       if (other == s || std::abs(surfaces[other].volume) <= std::abs(surfaces[s].volume)) continue;
-      if (std::abs(winding_number(model, surfaces[other].triangles, probe)) > 0.5) ++depth;
+      if (inside(surfaces[s], surfaces[other])) ++depth;
     }
     const bool want_positive = depth % 2 == 0;
     if ((surfaces[s].volume > 0.0) == want_positive || surfaces[s].volume == 0.0) continue;

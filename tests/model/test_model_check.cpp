@@ -81,6 +81,32 @@ TEST(ModelCheck, CavityGivenOutwardIsFlipped) {
   EXPECT_NEAR(facts_of(check, 1).enclosed_volume, 63.0, 1e-12);
 }
 
+TEST(ModelCheck, SurfacesCrossingAnotherAreNoCavity) {
+  // A self-intersecting model: the second box starts inside the first and leaves it; its
+  // first corner is inside, but it is no hollow of the first (the solid is their union).
+  BoundaryModel model;
+  add_box(model, {0, 0, 0}, {4, 4, 4}, {1, 0});
+  add_box(model, {3, 1, 1}, {5, 2, 2}, {1, 0});
+  const ModelCheck check = check_model(model);
+  EXPECT_EQ(check.defects.flipped_surfaces, 0);
+  EXPECT_NEAR(facts_of(check, 1).enclosed_volume, 64.0 + 2.0, 1e-12);
+}
+
+TEST(ModelCheck, VolumesFarFromTheOriginAreExact) {
+  // Volumes summed from the origin lose all digits 1e6 away (terms of 1e18): the box would
+  // look inside out (and be flipped) or of a wrong volume.
+  for (const double offset : {1e5, 1e6, 1e8}) {
+    BoundaryModel model;
+    add_box(model, {offset, offset, offset}, {offset + 2, offset + 1, offset + 1}, {1, 0});
+    add_box(model, {offset + 0.5, offset + 0.25, offset + 0.25}, {offset + 1, offset + 0.75, offset + 0.75},
+            {1, 0},
+            /*inward=*/true);
+    const ModelCheck check = check_model(model);
+    EXPECT_EQ(check.defects.flipped_surfaces, 0) << offset;
+    EXPECT_NEAR(facts_of(check, 1).enclosed_volume, 2.0 - 0.125, 1e-6) << offset;
+  }
+}
+
 TEST(ModelCheck, OpenBoxIsRefusedNamingTheRegionAndTheOpenEdges) {
   BoundaryModel model;
   add_box(model, {0, 0, 0}, {1, 1, 1}, {1, 0});
