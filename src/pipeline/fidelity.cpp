@@ -3,6 +3,7 @@
 #include "tetpress/fidelity.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <tuple>
@@ -68,7 +69,48 @@ class Target {
   std::vector<bool> has_pair_;
 };
 
-// Distances from the samples of one triangle on an n-division barycentric grid.
+// How one triangle is sampled at a spacing: an n-division barycentric grid (sub-edge <=
+// spacing), or, for a sliver whose grid would hold far more points than its area needs
+// (a long fan triangle: n^2 / 2 points on a strip one spacing wide), rows parallel to its
+// longest edge, `rows` + 1 of them, each divided at most `spacing` apart. `cover`: every
+// point of the triangle lies within it of a sample.
+struct SamplePlan {
+  int n = 1;
+  int rows = 0;  // 0: the barycentric grid
+  int64_t count = 0;
+  double cover = 0.0;
+};
+
+int64_t grid_points(int64_t n) {
+  return (n + 1) * (n + 2) / 2;
+}
+
+// The divisions of row r of `rows` (r = 0 on the longest edge, rows at the opposite corner).
+int row_divisions(double longest, double spacing, int r, int rows) {
+  const double length = longest * (1.0 - static_cast<double>(r) / rows);
+  return std::max(1, static_cast<int>(std::ceil(length / spacing)));
+}
+
+// The plan at `spacing` halved `halvings` times (the grid's divisions doubled as often).
+SamplePlan sample_plan(const Vec3& a, const Vec3& b, const Vec3& c, double spacing, int halvings) {
+  const double longest = std::max({norm(b - a), norm(c - b), norm(a - c)});
+  SamplePlan plan;
+  plan.n = std::max(1, static_cast<int>(std::ceil(longest / spacing))) << halvings;
+  spacing = std::ldexp(spacing, -halvings);
+  plan.count = grid_points(plan.n);
+  plan.cover = longest / plan.n / std::sqrt(3.0);
+  const double height = longest > 0.0 ? norm(triangle_area_vector(a, b, c)) / longest : 0.0;
+  const int rows = std::max(1, static_cast<int>(std::ceil(height / spacing)));
+  if (4 * rows >= plan.n) return plan;  // not a sliver: the grid
+  int64_t count = 1;                    // the opposite corner
+  for (int r = 0; r < rows; ++r) count += row_divisions(longest, spacing, r, rows) + 1;
+  plan.rows = rows;
+  plan.count = count;
+  plan.cover = 0.5 * std::sqrt(2.0) * spacing;
+  return plan;
+}
+
+// Distances from the samples of one triangle, as its plan says.
 struct TriangleSamples {
   double max_all = 0.0;
   double mean_all = 0.0;
@@ -78,27 +120,51 @@ struct TriangleSamples {
 };
 
 template <class DistancesTo>
-TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, int n, const DistancesTo& distances_to) {
+TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const SamplePlan& plan,
+                                double spacing, const DistancesTo& distances_to) {
   TriangleSamples samples;
   double sum_all = 0.0;
   double sum_own = 0.0;
-  for (int i = 0; i <= n; ++i) {
-    for (int j = 0; i + j <= n; ++j) {
-      const Vec3 p = a + (static_cast<double>(i) / n) * (b - a) + (static_cast<double>(j) / n) * (c - a);
-      const TwoDistances d = distances_to(p);
-      samples.max_all = std::max(samples.max_all, d.all);
-      samples.max_own = std::max(samples.max_own, d.own);
-      sum_all += d.all;
-      sum_own += d.own;
-      ++samples.count;
+  const auto sample = [&](const Vec3& p) {
+    const TwoDistances d = distances_to(p);
+    samples.max_all = std::max(samples.max_all, d.all);
+    samples.max_own = std::max(samples.max_own, d.own);
+    sum_all += d.all;
+    sum_own += d.own;
+    ++samples.count;
+  };
+  if (plan.rows == 0) {
+    const int n = plan.n;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j)
+        sample(a + (static_cast<double>(i) / n) * (b - a) + (static_cast<double>(j) / n) * (c - a));
+  } else {
+    // The longest edge p0 p1 and the opposite corner q.
+    const std::array<Vec3, 3> corners{a, b, c};
+    std::size_t k = 0;  // the longest edge is corners[k] corners[k + 1]
+    double longest = -1.0;
+    for (std::size_t e = 0; e < 3; ++e) {
+      const double length = norm(corners[(e + 1) % 3] - corners[e]);
+      if (length > longest) {
+        longest = length;
+        k = e;
+      }
     }
+    const Vec3& p0 = corners[k];
+    const Vec3& p1 = corners[(k + 1) % 3];
+    const Vec3& q = corners[(k + 2) % 3];
+    for (int r = 0; r < plan.rows; ++r) {
+      const double t = static_cast<double>(r) / plan.rows;
+      const Vec3 from = p0 + t * (q - p0), to = p1 + t * (q - p1);
+      const int divisions = row_divisions(longest, spacing, r, plan.rows);
+      for (int i = 0; i <= divisions; ++i) sample(from + (static_cast<double>(i) / divisions) * (to - from));
+    }
+    sample(q);
   }
   samples.mean_all = sum_all / static_cast<double>(samples.count);
   samples.mean_own = sum_own / static_cast<double>(samples.count);
   return samples;
 }
-
-int64_t grid_points(int64_t n) { return (n + 1) * (n + 2) / 2; }
 
 // One direction: every source triangle to the whole target and to the target's triangles of
 // its own pair.
@@ -121,8 +187,8 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
   for (std::size_t t = 0; t < count; ++t)
     pair_of[t] = static_cast<int32_t>(std::lower_bound(pairs.begin(), pairs.end(), key_of(source.triangle_regions[t])) -
                                       pairs.begin());
-  std::vector<int> divisions(count);
-  std::vector<double> sub_edge(count);
+  std::vector<int> halvings(count, 0);  // of the spacing, where resampled
+  std::vector<SamplePlan> plans(count);
   std::vector<TriangleSamples> samples(count);
   std::vector<double> area(count);
   const auto corner = [&](std::size_t t, int k) {
@@ -131,14 +197,13 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
   const auto measure = [&](std::size_t t) {
     const int32_t pair = pair_of[t];
     const PairKey& key = pairs[static_cast<std::size_t>(pair)];
-    samples[t] = sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), divisions[t],
-                                 [&](const Vec3& p) { return target.distances(p, pair, key); });
+    samples[t] =
+        sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), plans[t], std::ldexp(spacing, -halvings[t]),
+                        [&](const Vec3& p) { return target.distances(p, pair, key); });
   };
   tbb::parallel_for(std::size_t{0}, count, [&](std::size_t t) {
     const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
-    const double longest = std::max({norm(b - a), norm(c - b), norm(a - c)});
-    divisions[t] = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
-    sub_edge[t] = longest / divisions[t];
+    plans[t] = sample_plan(a, b, c, spacing, 0);
     area[t] = 0.5 * norm(triangle_area_vector(a, b, c));
     measure(t);
   });
@@ -163,7 +228,7 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
     std::vector<std::pair<double, std::size_t>> for_all;
     std::vector<std::pair<double, std::size_t>> for_own;
     for (std::size_t t = 0; t < count; ++t) {
-      const double cover = sub_edge[t] / std::sqrt(3.0);
+      const double cover = plans[t].cover;
       const double excess_all = samples[t].max_all + cover - max_all;
       const double pair_max = max_own[static_cast<std::size_t>(pair_of[t])];
       const double excess_own = std::isfinite(samples[t].max_own) ? samples[t].max_own + cover - pair_max : 0.0;
@@ -179,7 +244,8 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
         return x.first != y.first ? x.first > y.first : x.second < y.second;
       });
       for (const auto& [excess, t] : *suspects) {
-        const int64_t cost = grid_points(2 * static_cast<int64_t>(divisions[t]));
+        const int64_t cost =
+            sample_plan(corner(t, 0), corner(t, 1), corner(t, 2), spacing, halvings[t] + 1).count;
         if (cost > budget) break;
         budget -= cost;
         chosen.push_back(t);
@@ -188,8 +254,7 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
     if (chosen.empty()) break;
     tbb::parallel_for(std::size_t{0}, chosen.size(), [&](std::size_t i) {
       const std::size_t t = chosen[i];
-      divisions[t] *= 2;
-      sub_edge[t] *= 0.5;
+      plans[t] = sample_plan(corner(t, 0), corner(t, 1), corner(t, 2), spacing, ++halvings[t]);
       measure(t);
     });
     for (const std::size_t t : chosen) update_maxima(t);

@@ -132,6 +132,50 @@ TEST(InterfaceFidelity, InterfaceMovedAgainstTheHullIsMeasuredAgainstItsOwnPair)
   EXPECT_LT(find_pair(report.pairs, 1, 2).hausdorff(), 1e-12);
 }
 
+// The box of two_boxes(false) whose face x = 0 is a fan of 2 * kSlivers long thin triangles
+// from the corner (0, 0, 0) to its two far edges (as scans and CAD exports often have).
+constexpr int kSlivers = 100;
+BoundaryModel box_with_sliver_face() {
+  BoundaryModel plain = two_boxes(false);
+  BoundaryModel model;
+  model.source = "box with a sliver face";
+  model.vertices = plain.vertices;
+  for (std::size_t t = 2; t < plain.triangles.size(); ++t) {  // all but the face x = 0
+    model.triangles.push_back(plain.triangles[t]);
+    model.triangle_regions.push_back(plain.triangle_regions[t]);
+  }
+  const auto apex = static_cast<int32_t>(model.vertices.size());
+  model.vertices.push_back({0, 0, 0});
+  for (int i = 0; i <= 2 * kSlivers; ++i) {  // (0, 0, 2) -> (0, 2, 2) -> (0, 2, 0)
+    const double s = 2.0 * static_cast<double>(std::min(i, kSlivers)) / kSlivers;
+    const double r = 2.0 * static_cast<double>(std::max(0, i - kSlivers)) / kSlivers;
+    model.vertices.push_back({0, s, 2.0 - r});
+    if (i > 0) {
+      model.triangles.push_back({apex, apex + i, apex + i + 1});
+      model.triangle_regions.push_back({1, 0});
+    }
+  }
+  return model;
+}
+
+TEST(InterfaceFidelity, SliverFacesAreSampledByTheirAreaWithTheSameDistances) {
+  // The hull vertex (0, 1, 1) pushed in: the input's face x = 0 is farthest from the mesh there.
+  TetMesh mesh = test::kuhn_grid(2);
+  constexpr std::size_t kHullCentre = (1 * 3 + 1) * 3 + 0;
+  mesh.vertices[kHullCentre].x += 0.3;
+  ASSERT_EQ(summarize_quality(mesh).n_nonpositive, 0);
+  const FidelityReport plain = measure_fidelity_report(two_boxes(false), mesh, kParams);
+  const FidelityReport fan = measure_fidelity_report(box_with_sliver_face(), mesh, kParams);
+  const double spacing = kParams.spacing_fraction * plain.global.diagonal;
+  EXPECT_GT(plain.global.input_to_mesh.max, 0.2);
+  EXPECT_NEAR(fan.global.input_to_mesh.max, plain.global.input_to_mesh.max, 0.5 * spacing);
+  EXPECT_NEAR(fan.global.input_to_mesh.mean, plain.global.input_to_mesh.mean,
+              0.1 * plain.global.input_to_mesh.mean);
+  EXPECT_NEAR(fan.global.mesh_to_input.max, plain.global.mesh_to_input.max, 1e-12);
+  // A barycentric grid on each sliver (sub-edge <= spacing) takes over 3x the samples here.
+  EXPECT_LT(fan.global.input_to_mesh.samples, 3 * plain.global.input_to_mesh.samples);
+}
+
 TEST(InterfaceFidelity, SingleRegionGivesOnePairEqualToTheGlobalFigures) {
   TetMesh mesh = test::kuhn_grid(2);
   std::fill(mesh.tet_region.begin(), mesh.tet_region.end(), 1);
