@@ -1,6 +1,7 @@
 // Wavefront OBJ parser: "v" positions and "f" faces (v, v/vt, v//vn, v/vt/vn, negative
 // indices, fan-triangulated polygons); every other statement is skipped. One pass, no copies.
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -120,6 +121,8 @@ class ObjParser {
         fail(start, fmt::format("coordinate '{}' out of range", token_at(start)));
       if (ec != std::errc() || !is_delimiter(next))
         fail(start, fmt::format("bad vertex coordinate '{}'", token_at(start)));
+      if (!std::isfinite(value))
+        fail(start, fmt::format("vertex coordinate '{}' is not finite", token_at(start)));
       v[axis] = value;
       p = next;
     }

@@ -1,5 +1,6 @@
 // Object File Format (OFF) parser: [ST][C][N]OFF header, counts on the header line or the
 // next, '#' comments, one vertex / face per line, extra values (colours, normals) ignored.
+#include <cmath>
 #include <limits>
 
 #include <fmt/format.h>
@@ -68,6 +69,8 @@ class OffParser {
         bool ok = false;
         v[axis] = TextReader::parse_double(token, ok);
         if (!ok) fail(line, fmt::format("bad vertex coordinate '{}'", token.substr(0, 40)));
+        if (!std::isfinite(v[axis]))
+          fail(line, fmt::format("vertex coordinate '{}' is not finite", token.substr(0, 40)));
       }
       mesh.vertices.push_back(v);
     }

@@ -72,10 +72,18 @@ TEST(BadInput, UnknownExtension) {
 
 TEST(BadInput, NanAndInfCoordinates) {
   const ScratchDir dir("bad");
-  expect_info_refuses(dir, "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
-                      "non-finite");
-  expect_info_refuses(dir, "inf.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 inf 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
-                      "non-finite");
+  // The readers that know the line name it; the others' vertices are counted from 0.
+  expect_info_refuses(dir, "nan.obj",
+                      "v 0 0 0\nv nan 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+                      "nan.obj:2: vertex coordinate 'nan' is not finite");
+  expect_info_refuses(dir, "inf.off",
+                      "OFF\n4 4 0\n0 0 0\n1 0 0\n0 inf 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
+                      "inf.off:5: vertex coordinate 'inf' is not finite");
+  expect_info_refuses(
+      dir, "nan.stl",
+      "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\n"
+      "endfacet\nendsolid s\n",
+      "vertex 1 (counting from 0) has a non-finite coordinate");
 }
 
 TEST(BadInput, FaceIndexOutOfRange) {

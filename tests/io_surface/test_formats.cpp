@@ -91,14 +91,15 @@ TEST(ReadObj, CrlfContinuationsAndForwardReferences) {
   expect_mesh(read_text(read_obj, "crlf.obj", text), kQuadVertices, kQuadTriangles);
 }
 
-TEST(ReadObj, NanAndInfAreLeftToTheValidator) {
-  const SurfaceMesh mesh = read_text(read_obj, "nan.obj", "v nan 0 0\nv 1 inf 0\nv 0 1 -inf\nf 1 2 3\n");
-  ASSERT_EQ(mesh.vertices.size(), 3u);
-  EXPECT_TRUE(std::isnan(mesh.vertices[0].x));
-  EXPECT_TRUE(std::isinf(mesh.vertices[1].y));
-  EXPECT_TRUE(std::isinf(mesh.vertices[2].z));
-  const SurfaceMesh off = read_text(read_off, "nan.off", "OFF 3 1 0\nnan 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
-  EXPECT_TRUE(std::isnan(off.vertices[0].x));
+// OBJ and OFF name the line of a NaN or infinite coordinate (the validator catches those of
+// the other formats, by vertex number).
+TEST(ReadObj, NanAndInfAreRefusedWithTheirLine) {
+  expect_invalid(read_obj, "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n",
+                 ":2: vertex coordinate 'nan' is not finite");
+  expect_invalid(read_obj, "inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1 -inf\nf 1 2 3\n",
+                 ":3: vertex coordinate '-inf' is not finite");
+  expect_invalid(read_off, "nan.off", "OFF 3 1 0\n0 0 0\n1 0 0\n0 nan 0\n3 0 1 2\n",
+                 ":4: vertex coordinate 'nan' is not finite");
 }
 
 TEST(ReadObj, BadInput) {
