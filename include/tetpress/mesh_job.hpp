@@ -10,6 +10,7 @@
 
 #include "tetpress/boundary_model.hpp"
 #include "tetpress/fidelity.hpp"
+#include "tetpress/lost_parts.hpp"
 #include "tetpress/model_check.hpp"
 #include "tetpress/pipeline.hpp"
 #include "tetpress/quality.hpp"
@@ -38,6 +39,7 @@ struct MeshJobLevel {
   PipelineResult result;
   QualitySummary quality;
   FidelityReport fidelity;     // default (zeros) unless measured
+  LostParts lost;              // measured with the fidelity (zeros unless)
   bool fitted = false;         // the compression ran: the fidelity means something
   double seconds = 0.0;        // the pipeline and quality time of this level
   double evaluate_seconds = 0.0;  // the fidelity measurement

@@ -313,6 +313,14 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
     const std::string stage = resolutions_.size() > 1 ? fmt::format("fidelity l{}", level.result.stats.global_level) : "fidelity";
     if (progress) progress(stage, 0.0);
     level.fidelity = measure_fidelity_report(model_, level.result.mesh);
+    level.lost = find_lost_parts(model_, level.result.mesh, level.result.stats.finest_edge_length);
+    if (level.lost.lost > 0)
+      spdlog::warn(
+          "{}: {} of its {} connected surfaces ({} triangles, the largest {:.3g} across) got no tet within a "
+          "finest edge ({:.3g}) of them: too small or thin for this level; a finer -e / -l (or --region-edge) "
+          "keeps them",
+          model_.source, level.lost.lost, level.lost.parts, level.lost.lost_triangles,
+          level.lost.largest_lost_extent, level.result.stats.finest_edge_length);
     if (progress) progress(stage, 1.0);
     level.evaluate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - evaluate_start).count();
   }
@@ -369,7 +377,11 @@ nlohmann::json MeshJob::level_report(const MeshJobLevel& level, const std::strin
         {"region_edges", region_edges_json(mesh_options_.region_edges, model_)},
         {"stop_after", options_.stop_after},
         {"output", output}}},
-      {"grid", {{"tets", stats.grid_tets}, {"vertices", stats.grid_vertices}, {"split_diamonds", stats.grid_split_diamonds}, {"diamond_flips", stats.grid_diamond_flips}}},
+      {"grid",
+       {{"tets", stats.grid_tets},
+        {"vertices", stats.grid_vertices},
+        {"split_diamonds", stats.grid_split_diamonds},
+        {"diamond_flips", stats.grid_diamond_flips}}},
       {"dmesh",
        {{"passes", stats.dmesh.passes},
         {"edges_bisected", stats.dmesh.edges_bisected},
@@ -403,15 +415,26 @@ nlohmann::json MeshJob::level_report(const MeshJobLevel& level, const std::strin
         {"hausdorff_over_finest_edge", fidelity.hausdorff() / stats.finest_edge_length},
         {"mean_symmetric", fidelity.mean_symmetric()},
         {"tolerance", stats.tolerance},
-        {"within_tolerance", stats.tolerance > 0.0 ? nlohmann::json(fidelity.hausdorff() <= stats.tolerance) : nlohmann::json()},
-        {"mesh_to_input", {{"max", fidelity.mesh_to_input.max}, {"mean", fidelity.mesh_to_input.mean},
-                           {"samples", fidelity.mesh_to_input.samples}}},
-        {"input_to_mesh", {{"max", fidelity.input_to_mesh.max}, {"mean", fidelity.input_to_mesh.mean},
-                           {"samples", fidelity.input_to_mesh.samples}}},
+        {"within_tolerance",
+         stats.tolerance > 0.0 ? nlohmann::json(fidelity.hausdorff() <= stats.tolerance) : nlohmann::json()},
+        {"mesh_to_input",
+         {{"max", fidelity.mesh_to_input.max},
+          {"mean", fidelity.mesh_to_input.mean},
+          {"samples", fidelity.mesh_to_input.samples}}},
+        {"input_to_mesh",
+         {{"max", fidelity.input_to_mesh.max},
+          {"mean", fidelity.input_to_mesh.mean},
+          {"samples", fidelity.input_to_mesh.samples}}},
         {"volume_input", input_volume(check_)},
         {"volume_mesh", quality.total_volume},
-        {"volume_error_rel", input_volume(check_) > 0 ? quality.total_volume / input_volume(check_) - 1.0 : 0.0},
-        {"interfaces", interfaces_json(level.fidelity.pairs, model_, stats.finest_edge_length)}}},
+        {"volume_error_rel",
+         input_volume(check_) > 0 ? quality.total_volume / input_volume(check_) - 1.0 : 0.0},
+        {"interfaces", interfaces_json(level.fidelity.pairs, model_, stats.finest_edge_length)},
+        {"input_parts", level.lost.parts},
+        {"lost_parts",
+         {{"count", level.lost.lost},
+          {"triangles", level.lost.lost_triangles},
+          {"largest_extent", level.lost.largest_lost_extent}}}}},
       {"evaluate_seconds", level.evaluate_seconds},
       {"seconds", timings},
       {"peak_memory_mb", peak_mb},  // the process's peak resident memory at each stage's end

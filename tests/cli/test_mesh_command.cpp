@@ -4,6 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
+#include <cmath>
+#include <sstream>
+
 #include "support/run_cli.hpp"
 #include "support/tetquality_checks.hpp"
 
@@ -87,6 +91,34 @@ TEST(MeshCommand, OpenSurfaceIsRefusedNamingTheRegionAndTheOpenEdges) {
   const auto out = dir.file("out.msh");
   expect_refused_without_output({input.string(), "-o", out.string(), "--stop-after", "grid"}, out, "3 open edge");
   expect_refused_without_output({input.string(), "-o", out.string(), "--stop-after", "grid"}, out, "--allow-open");
+}
+
+// A part far smaller than the finest edge gets no tet: said in a warning and in the report.
+TEST(MeshCommand, LostPartIsNamedInAWarningAndTheReport) {
+  const ScratchDir dir("lost");
+  std::ostringstream obj;
+  for (const double scale : {1.0, 0.001}) {  // a unit octahedron, and a tiny one 3 away
+    const double x0 = scale == 1.0 ? 0.0 : 3.0;
+    for (const auto& [x, y, z] : std::vector<std::array<double, 3>>{
+             {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}})
+      obj << "v " << x0 + scale * x << " " << scale * y << " " << scale * z << "\n";
+  }
+  for (const int base : {0, 6})
+    for (const auto& [a, b, c] : std::vector<std::array<int, 3>>{
+             {1, 3, 5}, {3, 2, 5}, {2, 4, 5}, {4, 1, 5}, {3, 1, 6}, {2, 3, 6}, {4, 2, 6}, {1, 4, 6}})
+      obj << "f " << base + a << " " << base + b << " " << base + c << "\n";
+  const auto input = dir.write("two.obj", obj.str());
+  const auto out = dir.file("out.msh");
+  const auto report_path = dir.file("report.json");
+  const ProcessResult result =
+      run_tetpress({input.string(), "-o", out.string(), "-e", "5%", "--report", report_path.string()});
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  EXPECT_NE(result.err.find("1 of its 2 connected surfaces (8 triangles"), std::string::npos) << result.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(report_path));
+  EXPECT_EQ(report["fidelity"]["input_parts"].get<int>(), 2);
+  EXPECT_EQ(report["fidelity"]["lost_parts"]["count"].get<int>(), 1);
+  EXPECT_EQ(report["fidelity"]["lost_parts"]["triangles"].get<int>(), 8);
+  EXPECT_NEAR(report["fidelity"]["lost_parts"]["largest_extent"].get<double>(), 0.002 * std::sqrt(3.0), 1e-9);
 }
 
 TEST(MeshCommand, BadInputLeavesNoOutputFile) {
