@@ -106,7 +106,9 @@ SamplePlan sample_plan(const Vec3& a, const Vec3& b, const Vec3& c, double spaci
   for (int r = 0; r < rows; ++r) count += row_divisions(longest, spacing, r, rows) + 1;
   plan.rows = rows;
   plan.count = count;
-  plan.cover = 0.5 * std::sqrt(2.0) * spacing;
+  // A point between two rows projects into the longer one (the longest edge's angles are
+  // acute): within the row gap across and half a division along of one of its samples.
+  plan.cover = std::sqrt(1.25) * spacing;
   return plan;
 }
 
