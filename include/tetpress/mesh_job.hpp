@@ -88,6 +88,7 @@ class MeshJob {
 
  private:
   MeshJobLevel finish_level(PipelineResult&& result, double seconds, const ProgressFn& progress) const;
+  void warn_of_region_volumes(const MeshJobLevel& level) const;
 
   BoundaryModel model_;
   MeshJobOptions options_;

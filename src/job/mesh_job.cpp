@@ -295,6 +295,26 @@ MeshJob::MeshJob(BoundaryModel model, MeshJobOptions options) : model_(std::move
   mesh_options_.winding_solid = !check_.closed() || crossings.total() > 0;
 }
 
+// A region whose tets' volume is off from its input volume by more than the 1% we require
+// (a region about as small or thin as the finest edge; 0 tets: lost) is named in a warning.
+void MeshJob::warn_of_region_volumes(const MeshJobLevel& level) const {
+  constexpr double kRequired = 0.01;
+  std::string regions;
+  int count = 0;
+  for (const RegionRow& row : region_rows(level.quality, check_)) {
+    const double error = row.volume_error_rel();
+    if (!std::isfinite(error) || std::abs(error) <= kRequired) continue;
+    if (count++ < 4)
+      regions += fmt::format("{}{} {}", regions.empty() ? "" : ", ", region_name(model_, row.id),
+                             row.mesh == nullptr ? "got no tet" : fmt::format("{:+.2f}%", 100.0 * error));
+  }
+  if (count == 0) return;
+  spdlog::warn(
+      "{}: {} region(s) off by more than 1% in volume: {}{}; a finer -e / -l, or --region-edge for them, "
+      "meshes them closer",
+      model_.source, count, regions, count > 4 ? ", ..." : "");
+}
+
 MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, const ProgressFn& progress) const {
   const auto start = std::chrono::steady_clock::now();
   MeshJobLevel level;
@@ -308,6 +328,7 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
   // How far the boundary is from the input (not part of the meshing time).
   const PipelineStage stop_after = mesh_options_.stop_after;
   level.fitted = stop_after == PipelineStage::compress || stop_after == PipelineStage::finish;
+  if (level.fitted && !mesh_options_.winding_solid) warn_of_region_volumes(level);
   if (level.fitted && options_.measure_fidelity) {
     const auto evaluate_start = std::chrono::steady_clock::now();
     const std::string stage = resolutions_.size() > 1 ? fmt::format("fidelity l{}", level.result.stats.global_level) : "fidelity";

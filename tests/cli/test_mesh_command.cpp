@@ -121,6 +121,30 @@ TEST(MeshCommand, LostPartIsNamedInAWarningAndTheReport) {
   EXPECT_NEAR(report["fidelity"]["lost_parts"]["largest_extent"].get<double>(), 0.002 * std::sqrt(3.0), 1e-9);
 }
 
+// A region far smaller than the finest edge inside another gets no tet: no part is lost
+// (the other's tets are around it), but its volume is, and a warning names it.
+TEST(MeshCommand, RegionOffInVolumeIsNamedInAWarning) {
+  const ScratchDir dir("lost-region");
+  const auto octahedron = [](double scale) {
+    std::ostringstream obj;
+    for (const auto& [x, y, z] : std::vector<std::array<double, 3>>{
+             {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}})
+      obj << "v " << scale * x << " " << scale * y << " " << scale * z << "\n";
+    for (const auto& [a, b, c] : std::vector<std::array<int, 3>>{
+             {1, 3, 5}, {3, 2, 5}, {2, 4, 5}, {4, 1, 5}, {3, 1, 6}, {2, 3, 6}, {4, 2, 6}, {1, 4, 6}})
+      obj << "f " << a << " " << b << " " << c << "\n";
+    return obj.str();
+  };
+  const auto outer = dir.write("outer.obj", octahedron(1.0));
+  const auto speck = dir.write("speck.obj", octahedron(0.001));
+  const ProcessResult result =
+      run_tetpress({outer.string(), speck.string(), "-o", dir.file("out.msh").string(), "-e", "5%"});
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  EXPECT_NE(result.err.find("region(s) off by more than 1% in volume: speck got no tet"), std::string::npos)
+      << result.err;
+  EXPECT_EQ(result.err.find("outer got no tet"), std::string::npos) << result.err;
+}
+
 TEST(MeshCommand, BadInputLeavesNoOutputFile) {
   const ScratchDir dir("bad");
   const auto input = dir.write("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
