@@ -261,7 +261,8 @@ MeshJob::MeshJob(BoundaryModel model, MeshJobOptions options) : model_(std::move
   const SelfIntersectionReport crossings = count_self_intersections(model_, 1);
   if (!options_.allow_self_intersections && crossings.total() > 0)
     throw InvalidInput(fmt::format(
-        "{}: the boundary intersects itself ({} crossing triangle pairs, e.g. triangles {} and {}), so inside and "
+        "{}: the boundary intersects itself ({} pairs of triangles meet away from their shared corners and edges, "
+        "crossing or touching, e.g. triangles {} and {}), so inside and "
         "outside are not defined; repair it first or pass --allow-self-intersections",
         model_.source, crossings.total(), crossings.examples.front().first, crossings.examples.front().second));
   for (const std::string& warning : check_.warnings) spdlog::warn("{}", warning);
