@@ -79,6 +79,11 @@ struct SamplePlan {
   int rows = 0;  // 0: the barycentric grid
   int64_t count = 0;
   double cover = 0.0;
+  // The rows: the spacing, the longest edge's length and its first corner (the edge runs to
+  // the next corner).
+  double spacing = 0.0;
+  double longest = 0.0;
+  int edge = 0;
 };
 
 int64_t grid_points(int64_t n) {
@@ -93,7 +98,9 @@ int row_divisions(double longest, double spacing, int r, int rows) {
 
 // The plan at `spacing` halved `halvings` times (the grid's divisions doubled as often).
 SamplePlan sample_plan(const Vec3& a, const Vec3& b, const Vec3& c, double spacing, int halvings) {
-  const double longest = std::max({norm(b - a), norm(c - b), norm(a - c)});
+  const std::array<double, 3> lengths{norm(b - a), norm(c - b), norm(a - c)};
+  const int edge = static_cast<int>(std::max_element(lengths.begin(), lengths.end()) - lengths.begin());
+  const double longest = lengths[static_cast<std::size_t>(edge)];
   SamplePlan plan;
   plan.n = std::max(1, static_cast<int>(std::ceil(longest / spacing))) << halvings;
   spacing = std::ldexp(spacing, -halvings);
@@ -106,6 +113,9 @@ SamplePlan sample_plan(const Vec3& a, const Vec3& b, const Vec3& c, double spaci
   for (int r = 0; r < rows; ++r) count += row_divisions(longest, spacing, r, rows) + 1;
   plan.rows = rows;
   plan.count = count;
+  plan.spacing = spacing;
+  plan.longest = longest;
+  plan.edge = edge;
   // A point between two rows projects into the longer one (the longest edge's angles are
   // acute): within the row gap across and half a division along of one of its samples.
   plan.cover = std::sqrt(1.25) * spacing;
@@ -123,7 +133,7 @@ struct TriangleSamples {
 
 template <class DistancesTo>
 TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const SamplePlan& plan,
-                                double spacing, const DistancesTo& distances_to) {
+                                const DistancesTo& distances_to) {
   TriangleSamples samples;
   double sum_all = 0.0;
   double sum_own = 0.0;
@@ -143,22 +153,14 @@ TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, con
   } else {
     // The longest edge p0 p1 and the opposite corner q.
     const std::array<Vec3, 3> corners{a, b, c};
-    std::size_t k = 0;  // the longest edge is corners[k] corners[k + 1]
-    double longest = -1.0;
-    for (std::size_t e = 0; e < 3; ++e) {
-      const double length = norm(corners[(e + 1) % 3] - corners[e]);
-      if (length > longest) {
-        longest = length;
-        k = e;
-      }
-    }
+    const auto k = static_cast<std::size_t>(plan.edge);
     const Vec3& p0 = corners[k];
     const Vec3& p1 = corners[(k + 1) % 3];
     const Vec3& q = corners[(k + 2) % 3];
     for (int r = 0; r < plan.rows; ++r) {
       const double t = static_cast<double>(r) / plan.rows;
       const Vec3 from = p0 + t * (q - p0), to = p1 + t * (q - p1);
-      const int divisions = row_divisions(longest, spacing, r, plan.rows);
+      const int divisions = row_divisions(plan.longest, plan.spacing, r, plan.rows);
       for (int i = 0; i <= divisions; ++i) sample(from + (static_cast<double>(i) / divisions) * (to - from));
     }
     sample(q);
@@ -199,9 +201,8 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
   const auto measure = [&](std::size_t t) {
     const int32_t pair = pair_of[t];
     const PairKey& key = pairs[static_cast<std::size_t>(pair)];
-    samples[t] =
-        sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), plans[t], std::ldexp(spacing, -halvings[t]),
-                        [&](const Vec3& p) { return target.distances(p, pair, key); });
+    samples[t] = sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), plans[t],
+                                 [&](const Vec3& p) { return target.distances(p, pair, key); });
   };
   tbb::parallel_for(std::size_t{0}, count, [&](std::size_t t) {
     const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);

@@ -93,21 +93,25 @@ TEST(MeshCommand, OpenSurfaceIsRefusedNamingTheRegionAndTheOpenEdges) {
   expect_refused_without_output({input.string(), "-o", out.string(), "--stop-after", "grid"}, out, "--allow-open");
 }
 
+// The OBJ lines of an octahedron of the given radius centred at (x0, 0, 0), its vertex
+// indices counted after `before` vertices of the file.
+std::string octahedron_obj(double radius, double x0 = 0.0, int before = 0) {
+  std::ostringstream obj;
+  for (const auto& [x, y, z] : std::vector<std::array<double, 3>>{
+           {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}})
+    obj << "v " << x0 + radius * x << " " << radius * y << " " << radius * z << "\n";
+  for (const auto& [a, b, c] : std::vector<std::array<int, 3>>{
+           {1, 3, 5}, {3, 2, 5}, {2, 4, 5}, {4, 1, 5}, {3, 1, 6}, {2, 3, 6}, {4, 2, 6}, {1, 4, 6}})
+    obj << "f " << before + a << " " << before + b << " " << before + c << "\n";
+  return obj.str();
+}
+
 // A part far smaller than the finest edge gets no tet: said in a warning and in the report.
 TEST(MeshCommand, LostPartIsNamedInAWarningAndTheReport) {
   const ScratchDir dir("lost");
-  std::ostringstream obj;
-  for (const double scale : {1.0, 0.001}) {  // a unit octahedron, and a tiny one 3 away
-    const double x0 = scale == 1.0 ? 0.0 : 3.0;
-    for (const auto& [x, y, z] : std::vector<std::array<double, 3>>{
-             {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}})
-      obj << "v " << x0 + scale * x << " " << scale * y << " " << scale * z << "\n";
-  }
-  for (const int base : {0, 6})
-    for (const auto& [a, b, c] : std::vector<std::array<int, 3>>{
-             {1, 3, 5}, {3, 2, 5}, {2, 4, 5}, {4, 1, 5}, {3, 1, 6}, {2, 3, 6}, {4, 2, 6}, {1, 4, 6}})
-      obj << "f " << base + a << " " << base + b << " " << base + c << "\n";
-  const auto input = dir.write("two.obj", obj.str());
+  // A unit octahedron, and a tiny one 3 away (its faces index the file's vertices 7..12).
+  const std::string obj = octahedron_obj(1.0) + octahedron_obj(0.001, 3.0, 6);
+  const auto input = dir.write("two.obj", obj);
   const auto out = dir.file("out.msh");
   const auto report_path = dir.file("report.json");
   const ProcessResult result =
@@ -125,18 +129,8 @@ TEST(MeshCommand, LostPartIsNamedInAWarningAndTheReport) {
 // (the other's tets are around it), but its volume is, and a warning names it.
 TEST(MeshCommand, RegionOffInVolumeIsNamedInAWarning) {
   const ScratchDir dir("lost-region");
-  const auto octahedron = [](double scale) {
-    std::ostringstream obj;
-    for (const auto& [x, y, z] : std::vector<std::array<double, 3>>{
-             {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}})
-      obj << "v " << scale * x << " " << scale * y << " " << scale * z << "\n";
-    for (const auto& [a, b, c] : std::vector<std::array<int, 3>>{
-             {1, 3, 5}, {3, 2, 5}, {2, 4, 5}, {4, 1, 5}, {3, 1, 6}, {2, 3, 6}, {4, 2, 6}, {1, 4, 6}})
-      obj << "f " << a << " " << b << " " << c << "\n";
-    return obj.str();
-  };
-  const auto outer = dir.write("outer.obj", octahedron(1.0));
-  const auto speck = dir.write("speck.obj", octahedron(0.001));
+  const auto outer = dir.write("outer.obj", octahedron_obj(1.0));
+  const auto speck = dir.write("speck.obj", octahedron_obj(0.001));
   const ProcessResult result =
       run_tetpress({outer.string(), speck.string(), "-o", dir.file("out.msh").string(), "-e", "5%"});
   ASSERT_EQ(result.exit_status, 0) << result.err;
