@@ -130,7 +130,12 @@ struct ImproveParams {
   // After the rounds, up to last_rounds more rounds (placement, smoothing, flips without
   // vertex insertion) place the vertices still pending down to this floor (>= pending_floor_deg:
   // none; tetpress uses them for several regions, see MeshOptions), until every label's
-  // volume is within volume_tolerance.
+  // volume is within volume_tolerance. With label volumes, only the pending vertices whose
+  // whole way to their target takes some off label towards its volume and none away from it
+  // are placed, and the rounds stop when one brought the worst off label no closer.
+  // A thin shell (spheres of radius 1 and 0.965, -l 9) came out 2.9% short, at 21.0 degrees,
+  // when every pending vertex was placed (its interface pushed into it): now 1.7%, 24.8 degrees,
+  // and the improvement 66 -> 26 s.
   double last_pending_floor_deg = 26.0;
   int last_rounds = 8;
   double volume_tolerance = 0.005;  // relative, see ImproveConstraints::label_volume

@@ -65,7 +65,8 @@ struct MeshOptions {
   ImproveParams improve;
   // With several regions, while a region's volume is off by more than
   // multi_region_volume_tolerance after the improvement rounds, its vertices still short of
-  // their target are placed down to this floor (ImproveParams::last_pending_floor_deg and
+  // their target whose placement takes the off regions towards their volumes (see
+  // ImproveParams::last_rounds) are placed down to this floor (ImproveParams::last_pending_floor_deg and
   // volume_tolerance; the floors there are 20 / 140 degrees): boxes_sphere -l 12 kept its
   // sphere 2.4% short of its volume without these rounds, 0.9% with them. The tolerance is the
   // 1% we require, not the 0.5% we aim at: rounds for that aim cost 3-5 degrees where it was

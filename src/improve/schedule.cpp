@@ -156,37 +156,70 @@ std::vector<std::vector<int32_t>> Schedule::colour(const std::vector<int32_t>& v
   return batches;
 }
 
-std::vector<uint8_t> Schedule::late_placement_vertices() const {
+std::vector<uint8_t> Schedule::late_placement_vertices(double& worst_error) const {
+  worst_error = 0.0;
   std::vector<uint8_t> eligible;
   if (label_volume_.empty()) {
     eligible.assign(pending_.size(), 0);
     for (std::size_t v = 0; v < pending_.size(); ++v) eligible[v] = pending_[v];
     return eligible;
   }
+  auto tet_volume = [&](const Tet& k, int32_t moved, const Vec3& to) {
+    auto p = [&](int32_t u) -> const Vec3& { return u == moved ? to : positions_[at(u)]; };
+    return signed_volume6(p(k[0]), p(k[1]), p(k[2]), p(k[3])) / 6.0;
+  };
   std::vector<double> volume(label_volume_.size(), 0.0);
   for (std::size_t t = 0; t < topology_.slot_count(); ++t) {
     if (!topology_.alive(static_cast<int32_t>(t))) continue;
     const auto label = static_cast<std::size_t>(topology_.label(static_cast<int32_t>(t)));
-    if (label >= volume.size()) continue;
-    const Tet& k = topology_.tet(static_cast<int32_t>(t));
-    volume[label] += signed_volume6(positions_[at(k[0])], positions_[at(k[1])], positions_[at(k[2])], positions_[at(k[3])]) / 6.0;
+    if (label < volume.size())
+      volume[label] += tet_volume(topology_.tet(static_cast<int32_t>(t)), -1, Vec3{});
   }
-  std::vector<uint8_t> off(volume.size(), 0);
+  // Per label: its relative volume error where that is off by more than the tolerance, else 0.
+  std::vector<double> error(volume.size(), 0.0);
+  for (std::size_t l = 0; l < volume.size(); ++l) {
+    if (!(label_volume_[l] > 0.0)) continue;
+    const double e = volume[l] / label_volume_[l] - 1.0;
+    if (std::abs(e) > params_.volume_tolerance) error[l] = e;
+    worst_error = std::max(worst_error, std::abs(error[l]));
+  }
+  if (worst_error == 0.0) return eligible;
+  // A pending vertex of an off label is placed when the whole way to its target (a tet's volume
+  // is linear in one corner: any part of the way goes the same direction) takes some off label
+  // towards its volume and none away from it. Where an interface between a thin region short of
+  // volume and its neighbour is pushed into the thin one, placement would make it shorter still.
+  eligible.assign(pending_.size(), 0);
+  std::vector<int32_t> star;
+  std::vector<double> change(volume.size(), 0.0);
   bool any = false;
-  for (std::size_t l = 0; l < volume.size(); ++l)
-    if (label_volume_[l] > 0.0 && std::abs(volume[l] / label_volume_[l] - 1.0) > params_.volume_tolerance) {
-      off[l] = 1;
+  for (std::size_t v = 0; v < pending_.size(); ++v) {
+    if (pending_[v] == 0) continue;
+    const auto vertex = static_cast<int32_t>(v);
+    topology_.star(vertex, star);
+    if (std::none_of(star.begin(), star.end(), [&](int32_t t) {
+          const auto l = static_cast<std::size_t>(topology_.label(t));
+          return l < error.size() && error[l] != 0.0;
+        }))
+      continue;
+    const Vec3 goal = target_(vertex, positions_[v]).closest;
+    std::fill(change.begin(), change.end(), 0.0);
+    for (const int32_t t : star) {
+      const auto l = static_cast<std::size_t>(topology_.label(t));
+      if (l >= change.size()) continue;
+      const Tet& k = topology_.tet(t);
+      change[l] += tet_volume(k, vertex, goal) - tet_volume(k, -1, Vec3{});
+    }
+    bool towards = false, away = false;
+    for (std::size_t l = 0; l < error.size(); ++l) {
+      towards = towards || error[l] * change[l] < 0.0;
+      away = away || error[l] * change[l] > 0.0;
+    }
+    if (towards && !away) {
+      eligible[v] = 1;
       any = true;
     }
-  if (!any) return eligible;
-  eligible.assign(pending_.size(), 0);
-  for (std::size_t t = 0; t < topology_.slot_count(); ++t) {
-    if (!topology_.alive(static_cast<int32_t>(t))) continue;
-    const auto label = static_cast<std::size_t>(topology_.label(static_cast<int32_t>(t)));
-    if (label >= off.size() || off[label] == 0) continue;
-    for (const int32_t v : topology_.tet(static_cast<int32_t>(t))) eligible[at(v)] = pending_[at(v)];
   }
-  if (std::none_of(eligible.begin(), eligible.end(), [](uint8_t e) { return e != 0; })) eligible.clear();
+  if (!any) eligible.clear();
   return eligible;
 }
 
@@ -733,9 +766,14 @@ int Schedule::run() {
   // every region's volume is within the tolerance (checked before each round).
   const int late_rounds =
       params_.last_pending_floor_deg < params_.pending_floor_deg ? params_.last_rounds : 0;
+  double last_error = std::numeric_limits<double>::infinity();
   for (int last = 0; last < late_rounds; ++last) {
-    const std::vector<uint8_t> eligible = late_placement_vertices();
-    if (eligible.empty()) break;
+    double worst_error = 0.0;
+    const std::vector<uint8_t> eligible = late_placement_vertices(worst_error);
+    // Stop where the last round brought the worst off label no closer to its volume (0: no
+    // label volumes, every pending vertex placed).
+    if (eligible.empty() || (worst_error > 0.0 && !(worst_error < last_error))) break;
+    last_error = worst_error;
     late_rounds_ = true;  // no vertex insertion: too dear for the tets placement makes
     ImproveRound round = open_round();
     {

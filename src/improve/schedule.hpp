@@ -37,9 +37,10 @@ class Schedule {
   // Each returns how many changes it made.
   // Places the pending vertices (those with eligible[v] != 0 when eligible is given).
   int64_t place_pending_vertices(double floor_deg, const std::vector<uint8_t>* eligible = nullptr);
-  // The pending vertices of the labels whose volume is off by more than the tolerance (all
-  // of them without label volumes); empty when none is pending.
-  std::vector<uint8_t> late_placement_vertices() const;
+  // The pending vertices of the labels whose volume is off by more than the tolerance whose
+  // placement takes those labels towards their volumes (every pending vertex without label
+  // volumes); empty when there is none. worst_error: the largest such relative error (0: none off).
+  std::vector<uint8_t> late_placement_vertices(double& worst_error) const;
   int64_t smooth_worklist();
   // The steps of a round, each counted into `round` (smoothing and flips when enabled, the
   // worklist rebuilt after each), and its close: the worklist's size and lowest quality recorded.

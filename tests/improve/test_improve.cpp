@@ -125,6 +125,47 @@ TEST(Improve, InterfacesAndLabelsAreKept) {
   EXPECT_NEAR(after1, volume1, 1e-9 * volume1);
 }
 
+// The late placement rounds place a pending vertex only where that takes the labels whose
+// volume is off towards their volumes: interface vertices of two_region_box pending for the
+// plane x = 2.8 (placing them grows label 1 and shrinks label 2) are placed there when label 1
+// should be larger, and not when it should be smaller (where they would take it farther off).
+TEST(Improve, LatePlacementGoesTowardsTheVolumes) {
+  const TetMesh start = two_region_box();
+  ImproveConstraints c = box_constraints(start);
+  c.pending.assign(start.vertices.size(), 0);
+  for (const auto& [face, pair] : interface_faces(start))
+    for (const int32_t v : face)
+      if (c.role[at(v)] != VertexRole::fixed) {
+        c.role[at(v)] = VertexRole::surface;
+        c.pending[at(v)] = 1;
+      }
+  ASSERT_GE(std::count(c.pending.begin(), c.pending.end(), uint8_t{1}), 4);
+  c.target = [](int32_t, const Vec3& p) { return ConstraintPoint{Vec3{2.6, p.y, p.z}, Vec3{1.0, 0.0, 0.0}}; };
+  ImproveParams params;
+  params.pending_floor_deg = 90.0;  // the rounds place nothing that lowers a star
+  params.last_pending_floor_deg = 1.0;
+  params.volume_tolerance = 0.01;
+  params.contraction = false;  // every vertex stays in the mesh (expect_valid)
+  const double volume1 = label_volume6(start, 1) / 6.0;
+  auto run = [&](double wanted1, bool late) {
+    TetMesh mesh = start;
+    ImproveConstraints given = c;
+    given.label_volume = {0.0, wanted1, 0.0};  // label 2: unknown
+    ImproveParams p = params;
+    if (!late) p.last_pending_floor_deg = p.pending_floor_deg;
+    const ImproveResult r = improve_mesh(mesh, given, p);
+    expect_valid(mesh);
+    return std::pair{r.stats.pending_placed, label_volume6(mesh, 1) / 6.0};
+  };
+  const auto [none_placed, none_volume] = run(volume1, false);
+  const auto [grow_placed, grow_volume] = run(1.1 * volume1, true);
+  const auto [shrink_placed, shrink_volume] = run(0.9 * volume1, true);
+  EXPECT_GT(grow_placed, none_placed);
+  EXPECT_GT(grow_volume, none_volume);
+  EXPECT_EQ(shrink_placed, none_placed);
+  EXPECT_DOUBLE_EQ(shrink_volume, none_volume);
+}
+
 // Free vertices on the hull or on an interface (roles given as free) are kept in place.
 TEST(Improve, FreeVerticesOnSurfacesStay) {
   TetMesh mesh = two_region_box();
