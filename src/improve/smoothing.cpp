@@ -54,6 +54,40 @@ double star_quality(const SmoothingWorld& w, int32_t v, std::span<const int32_t>
   return q;
 }
 
+// q of each tet of the star with v at x and the gradient of its limiting term with respect to
+// v (four at a time, tet_quality_gradient_quad); returns their minimum.
+double star_gradients(const SmoothingWorld& w, int32_t v, std::span<const int32_t> star, const Vec3& x,
+                      const QualityWeights& weight, std::vector<double>& quality,
+                      std::vector<Vec3>& gradient) {
+  quality.resize(star.size());
+  gradient.resize(star.size());
+  double f = std::numeric_limits<double>::infinity();
+  std::size_t i = 0;
+  for (; i + 3 < star.size(); i += 4) {
+    std::array<std::array<Vec3, 4>, 4> tets;
+    std::array<int, 4> corners{};
+    for (std::size_t k = 0; k < 4; ++k) {
+      const Tet& t = w.topology.tet(star[i + k]);
+      tets[k] = corners_with(w, t, v, x);
+      corners[k] = corner_of(t, v);
+    }
+    const auto four = tet_quality_gradient_quad(tets, corners, weight);
+    for (std::size_t k = 0; k < 4; ++k) {
+      quality[i + k] = four[k].quality;
+      gradient[i + k] = four[k].gradient;
+      f = std::min(f, four[k].quality);
+    }
+  }
+  for (; i < star.size(); ++i) {
+    const Tet& t = w.topology.tet(star[i]);
+    const QualityGradient g = tet_quality_gradient(corners_with(w, t, v, x), corner_of(t, v), weight);
+    quality[i] = g.quality;
+    gradient[i] = g.gradient;
+    f = std::min(f, g.quality);
+  }
+  return f;
+}
+
 // Affine min-norm point of points[idx[0..m)] if it lies in their simplex.
 bool simplex_min_norm(std::span<const Vec3> points, const std::array<int, 4>& idx, int m, Vec3& out) {
   const Vec3& p0 = points[static_cast<std::size_t>(idx[0])];
@@ -250,16 +284,7 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
 
   for (int iteration = 0; iteration < params.iterations; ++iteration) {
     // Qualities and gradients of the star's tets at x.
-    s.quality.resize(star.size());
-    s.gradient.resize(star.size());
-    double f = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < star.size(); ++i) {
-      const Tet& t = w.topology.tet(star[i]);
-      const QualityGradient g = tet_quality_gradient(corners_with(w, t, v, x), corner_of(t, v), params.weight);
-      s.quality[i] = g.quality;
-      s.gradient[i] = g.gradient;
-      f = std::min(f, g.quality);
-    }
+    const double f = star_gradients(w, v, star, x, params.weight, s.quality, s.gradient);
     if (f == kInvalidQuality) break;
     Vec3 frame;
     if (on_target) frame = w.target(v, x).direction;

@@ -219,12 +219,13 @@ TetMeasures measure_tet(const std::array<Vec3, 4>& p, const QualityWeights& w) {
   return m;
 }
 
-QualityGradient tet_quality_gradient(const std::array<Vec3, 4>& p, int corner, const QualityWeights& w) {
+namespace {
+
+// The gradient with respect to p[corner] of the term that limits q, from the tet's terms.
+QualityGradient limiting_gradient(const std::array<Vec3, 4>& p, int corner, const QualityWeights& w,
+                                  double quality, const Terms& t, const std::array<Vec3, 4>& normal) {
   QualityGradient out;
-  Shape shape;
-  if (!analyse(p, w.radius_ratio > 0.0, shape)) return out;
-  const Terms t = terms_of(shape, w);
-  out.quality = combine(t, w);
+  out.quality = quality;
   const double max_term = w.max_angle > 0.0 ? w.max_angle * (180.0 - t.angles.max_deg) : std::numeric_limits<double>::infinity();
   if (t.rr_term <= out.quality && t.rr_term < t.angles.min_deg && t.rr_term < max_term) {
     // The radius ratio limits: central differences, steps of 1e-6 of the longest edge.
@@ -240,9 +241,51 @@ QualityGradient tet_quality_gradient(const std::array<Vec3, 4>& p, int corner, c
       out.gradient[axis] = w.radius_ratio * (sp.rr - sm.rr) / (2.0 * h);
     }
   } else if (max_term < t.angles.min_deg) {
-    out.gradient = (-w.max_angle * kDegrees) * angle_gradient(p, shape.normal, t.angles.max_edge, corner);
+    out.gradient = (-w.max_angle * kDegrees) * angle_gradient(p, normal, t.angles.max_edge, corner);
   } else {
-    out.gradient = kDegrees * angle_gradient(p, shape.normal, t.angles.min_edge, corner);
+    out.gradient = kDegrees * angle_gradient(p, normal, t.angles.min_edge, corner);
+  }
+  return out;
+}
+
+}  // namespace
+
+QualityGradient tet_quality_gradient(const std::array<Vec3, 4>& p, int corner, const QualityWeights& w) {
+  Shape shape;
+  if (!analyse(p, w.radius_ratio > 0.0, shape)) return {};
+  const Terms t = terms_of(shape, w);
+  return limiting_gradient(p, corner, w, combine(t, w), t, shape.normal);
+}
+
+std::array<QualityGradient, 4> tet_quality_gradient_quad(const std::array<std::array<Vec3, 4>, 4>& tets,
+                                                         const std::array<int, 4>& corners,
+                                                         const QualityWeights& w, bool two_lanes) {
+  double flat[4][12];
+  for (std::size_t t = 0; t < 4; ++t) flatten(tets[t], flat[t]);
+  QualityTerms terms[4];
+#if defined(TETPRESS_AVX2_KERNELS)
+  if (!two_lanes && cpu_has_avx2()) {
+    tet_quality_terms_avx2(flat, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality,
+                           terms);
+  } else
+#endif
+  {
+    (void)two_lanes;
+    TwoLaneKernel::terms(flat, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality,
+                         terms);
+    TwoLaneKernel::terms(flat + 2, w.max_angle, w.radius_ratio, std::numbers::pi, kDegrees, kInvalidQuality,
+                         terms + 2);
+  }
+  std::array<QualityGradient, 4> out;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const QualityTerms& k = terms[i];
+    if (k.quality == kInvalidQuality) continue;
+    Terms t;
+    t.angles = {k.min_edge, k.max_edge, k.min_deg, k.max_deg};
+    t.rr_term = k.rr_term;
+    std::array<Vec3, 4> normal;
+    for (std::size_t m = 0; m < 4; ++m) normal[m] = Vec3{k.normal[m][0], k.normal[m][1], k.normal[m][2]};
+    out[i] = limiting_gradient(tets[i], corners[i], w, k.quality, t, normal);
   }
   return out;
 }

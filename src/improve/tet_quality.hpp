@@ -54,5 +54,10 @@ struct QualityGradient {
 // q of tet p and the gradient, with respect to p[corner], of the term that limits q
 // (analytic for the angles, central differences for the radius ratio).
 QualityGradient tet_quality_gradient(const std::array<Vec3, 4>& p, int corner, const QualityWeights& w);
+// tet_quality_gradient of four tets (each with its corner) at once, lanes as tet_quality_quad:
+// the same bits.
+std::array<QualityGradient, 4> tet_quality_gradient_quad(const std::array<std::array<Vec3, 4>, 4>& tets,
+                                                         const std::array<int, 4>& corners,
+                                                         const QualityWeights& w, bool two_lanes = false);
 
 }  // namespace tetpress::improve_detail

@@ -79,8 +79,9 @@ TEST(TetQuality, AgreesWithTheWritersAngles) {
   EXPECT_GT(checked, 1900);
 }
 
-// Two or four tets at once give the bits of one at a time, for every weighting: random tets of any
-// shape and scale (positive, inverted, nearly flat, needles, a repeated corner), in both lanes.
+// Two or four tets at once give the bits of one at a time, for every weighting, the quality and
+// (four at once) the gradient of its limiting term: random tets of any shape and scale
+// (positive, inverted, nearly flat, needles, a repeated corner), in every lane.
 TEST(TetQuality, PairsGiveTheBitsOfSingleTets) {
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -108,11 +109,21 @@ TEST(TetQuality, PairsGiveTheBitsOfSingleTets) {
       (qa == kInvalidQuality ? invalid : valid) += 1;
       // Four at once (AVX2 lanes where the processor has them, and two pairs), a and b among them.
       const std::array<std::array<Vec3, 4>, 4> four{b, random_tet(), a, random_tet()};
+      const std::array<int, 4> corners{trial % 4, (trial + 1) % 4, (trial / 4) % 4, 3};
       for (const bool two_lanes : {false, true}) {
         const std::array<double, 4> quad = tet_quality_quad(four, w, two_lanes);
+        const std::array<QualityGradient, 4> gradients =
+            tet_quality_gradient_quad(four, corners, w, two_lanes);
         for (std::size_t t = 0; t < 4; ++t) {
           ASSERT_EQ(std::bit_cast<uint64_t>(quad[t]), std::bit_cast<uint64_t>(tet_quality(four[t], w)))
               << trial << " tet " << t << (two_lanes ? " (two lanes)" : "");
+          const QualityGradient one = tet_quality_gradient(four[t], corners[t], w);
+          ASSERT_EQ(std::bit_cast<uint64_t>(gradients[t].quality), std::bit_cast<uint64_t>(one.quality))
+              << trial << " tet " << t;
+          for (int axis = 0; axis < 3; ++axis)
+            ASSERT_EQ(std::bit_cast<uint64_t>(gradients[t].gradient[axis]),
+                      std::bit_cast<uint64_t>(one.gradient[axis]))
+                << trial << " tet " << t << " axis " << axis << (two_lanes ? " (two lanes)" : "");
         }
       }
     }
