@@ -154,6 +154,16 @@ void print_summary(const MeshJob& job, const MeshJobLevel& level, const std::fil
                              fidelity.hausdorff(), 100.0 * fidelity.hausdorff() / fidelity.diagonal,
                              fidelity.hausdorff() / stats.finest_edge_length, fidelity.mean_symmetric(),
                              100.0 * (quality.total_volume / volume_input - 1.0));
+  if (level.fitted && level.internal_triangles > 0) {
+    const Fidelity& solid = level.solid_fidelity;
+    std::cerr << fmt::format(
+        "tetpress: to the solid's surface (the input without the {} triangles inside it): "
+        "Hausdorff {:.4g} ({:.3f}% of the diagonal, {:.2f} x finest edge), mean {:.3g}; the volume "
+        "above is against the sum of the parts' volumes, which overlap\n",
+        with_thousands(level.internal_triangles), solid.hausdorff(),
+        100.0 * solid.hausdorff() / solid.diagonal, solid.hausdorff() / stats.finest_edge_length,
+        solid.mean_symmetric());
+  }
   if (level.fitted && stats.tolerance > 0.0)
     std::cerr << fmt::format("tetpress: tolerance {:.4g} ({:.3f}% of the diagonal): {}\n", stats.tolerance,
                              100.0 * stats.tolerance / fidelity.diagonal,

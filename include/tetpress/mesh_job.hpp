@@ -39,6 +39,10 @@ struct MeshJobLevel {
   PipelineResult result;
   QualitySummary quality;
   FidelityReport fidelity;     // default (zeros) unless measured
+  // With triangles inside the winding-number solid (PipelineResult::internal_triangles): the
+  // fidelity against the input without them, the surface the mesh is meant to follow.
+  Fidelity solid_fidelity;
+  int64_t internal_triangles = 0;
   LostParts lost;              // measured with the fidelity (zeros unless)
   bool fitted = false;         // the compression ran: the fidelity means something
   double seconds = 0.0;        // the pipeline and quality time of this level

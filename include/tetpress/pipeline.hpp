@@ -146,6 +146,10 @@ struct PipelineResult {
   // Per vertex of `mesh`, after the d-mesh stage (empty for the grid stage):
   std::vector<uint8_t> marked;   // 1: pushed onto the boundary by the compression
   std::vector<uint8_t> arrived;  // 1: marked and placed exactly on the boundary (compress on)
+  // Per input triangle, 1 where it lies inside the solid the winding numbers give (parts of a
+  // self-intersecting model inside others: MeshOptions::winding_solid), so that no mesh face
+  // follows it; empty when there is none.
+  std::vector<uint8_t> internal_triangles;
   PipelineStats stats;
 };
 

@@ -118,6 +118,20 @@ nlohmann::json interfaces_json(const std::vector<PairFidelity>& pairs, const Bou
   return out;
 }
 
+// The fidelity against the input without the triangles inside the winding-number solid
+// (MeshJobLevel::solid_fidelity); null when there is none.
+nlohmann::json solid_surface_json(const MeshJobLevel& level, double finest_edge) {
+  if (level.internal_triangles == 0) return nlohmann::json();
+  const Fidelity& f = level.solid_fidelity;
+  return {{"internal_triangles_left_out", level.internal_triangles},
+          {"hausdorff", f.hausdorff()},
+          {"hausdorff_rel", f.diagonal > 0 ? f.hausdorff() / f.diagonal : 0.0},
+          {"hausdorff_over_finest_edge", f.hausdorff() / finest_edge},
+          {"mean_symmetric", f.mean_symmetric()},
+          {"mesh_to_input", one_sided_json(f.mesh_to_input)},
+          {"input_to_mesh", one_sided_json(f.input_to_mesh)}};
+}
+
 // The multi-region labelling (DESIGN §5) and where the marked vertices were aimed; null for
 // a single region, whose d-mesh section says it all.
 nlohmann::json regions_stage_json(const PipelineStats& stats) {
@@ -335,6 +349,22 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
     const std::string stage = resolutions_.size() > 1 ? fmt::format("fidelity l{}", level.result.stats.global_level) : "fidelity";
     if (progress) progress(stage, 0.0);
     level.fidelity = measure_fidelity_report(model_, level.result.mesh);
+    const std::vector<uint8_t>& internal = level.result.internal_triangles;
+    level.internal_triangles = std::count(internal.begin(), internal.end(), uint8_t{1});
+    if (level.internal_triangles > 0) {
+      BoundaryModel solid_surface = model_;
+      solid_surface.triangles.clear();
+      solid_surface.triangle_regions.clear();
+      solid_surface.triangle_patch.clear();
+      for (std::size_t t = 0; t < model_.triangles.size(); ++t) {
+        if (internal[t] != 0) continue;
+        solid_surface.triangles.push_back(model_.triangles[t]);
+        solid_surface.triangle_regions.push_back(model_.triangle_regions[t]);
+        if (t < model_.triangle_patch.size())
+          solid_surface.triangle_patch.push_back(model_.triangle_patch[t]);
+      }
+      level.solid_fidelity = measure_fidelity(solid_surface, level.result.mesh);
+    }
     level.lost = find_lost_parts(model_, level.result.mesh, level.result.stats.finest_edge_length);
     if (level.lost.lost > 0)
       spdlog::warn(
@@ -452,6 +482,7 @@ nlohmann::json MeshJob::level_report(const MeshJobLevel& level, const std::strin
         {"volume_error_rel",
          input_volume(check_) > 0 ? quality.total_volume / input_volume(check_) - 1.0 : 0.0},
         {"interfaces", interfaces_json(level.fidelity.pairs, model_, stats.finest_edge_length)},
+        {"solid_surface", solid_surface_json(level, stats.finest_edge_length)},
         {"input_parts", level.lost.parts},
         {"lost_parts",
          {{"count", level.lost.lost},

@@ -601,6 +601,18 @@ class PipelineRun {
     const WindingSolidStats s = solid_->stats();
     stats_.solid_internal_triangles = s.internal;
     stats_.solid_sheet_triangles = s.sheet;
+    result_.internal_triangles.clear();
+    if (s.internal > 0) {
+      // hull_ holds the input triangles with the exterior on a side, in their order.
+      const std::vector<TriangleRole>& roles = solid_->roles();
+      result_.internal_triangles.assign(model_.triangles.size(), 0);
+      std::size_t k = 0;
+      for (std::size_t t = 0; t < model_.triangles.size() && k < roles.size(); ++t) {
+        const RegionPair& pair = model_.triangle_regions[t];
+        if (pair.from != 0 && pair.to != 0) continue;
+        result_.internal_triangles[t] = roles[k++] == TriangleRole::internal ? 1 : 0;
+      }
+    }
     if (s.internal > 0)
       spdlog::warn("{}: {} triangles lie inside the solid that the winding numbers give (self-intersections): they "
                    "are not meshed as boundary",

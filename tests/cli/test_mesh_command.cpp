@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "support/run_cli.hpp"
@@ -123,6 +124,62 @@ TEST(MeshCommand, LostPartIsNamedInAWarningAndTheReport) {
   EXPECT_EQ(report["fidelity"]["lost_parts"]["count"].get<int>(), 1);
   EXPECT_EQ(report["fidelity"]["lost_parts"]["triangles"].get<int>(), 8);
   EXPECT_NEAR(report["fidelity"]["lost_parts"]["largest_extent"].get<double>(), 0.002 * std::sqrt(3.0), 1e-9);
+}
+
+// The OBJ lines of a sphere of the given radius centred at (x0, 0, 0) (`rings` rings of
+// 2 * rings segments, poles included), its vertex indices counted after `before` vertices.
+std::string sphere_obj(double radius, double x0, int before, int rings) {
+  std::ostringstream obj;
+  const int segments = 2 * rings;
+  obj << "v " << x0 << " 0 " << radius << "\n"
+      << "v " << x0 << " 0 " << -radius << "\n";
+  for (int r = 1; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const double theta = std::numbers::pi * r / rings, phi = 2.0 * std::numbers::pi * s / segments;
+      obj << "v " << x0 + radius * std::sin(theta) * std::cos(phi) << " "
+          << radius * std::sin(theta) * std::sin(phi) << " " << radius * std::cos(theta) << "\n";
+    }
+  const auto ring_vertex = [&](int r, int s) { return before + 3 + (r - 1) * segments + (s % segments); };
+  for (int s = 0; s < segments; ++s) {
+    obj << "f " << before + 1 << " " << ring_vertex(1, s) << " " << ring_vertex(1, s + 1) << "\n";
+    obj << "f " << before + 2 << " " << ring_vertex(rings - 1, s + 1) << " " << ring_vertex(rings - 1, s)
+        << "\n";
+    for (int r = 1; r + 1 < rings; ++r) {
+      obj << "f " << ring_vertex(r, s) << " " << ring_vertex(r + 1, s) << " " << ring_vertex(r + 1, s + 1)
+          << "\n";
+      obj << "f " << ring_vertex(r, s) << " " << ring_vertex(r + 1, s + 1) << " " << ring_vertex(r, s + 1)
+          << "\n";
+    }
+  }
+  return obj.str();
+}
+
+// Two overlapping spheres in one file, meshed as their union: the parts of each inside the
+// other lie deep inside the solid, so the distance from the whole input to the mesh says little;
+// the report and the summary also give it against the input without those triangles.
+TEST(MeshCommand, SelfIntersectingUnionIsMeasuredAgainstTheSolidsSurface) {
+  const ScratchDir dir("union");
+  constexpr int kRings = 16;
+  const int per_sphere = 2 + (kRings - 1) * 2 * kRings;
+  const auto input =
+      dir.write("two.obj", sphere_obj(1.0, 0.0, 0, kRings) + sphere_obj(1.0, 1.0, per_sphere, kRings));
+  const auto report_path = dir.file("report.json");
+  const ProcessResult result = run_tetpress({input.string(), "-o", dir.file("out.msh").string(), "-e", "5%",
+                                             "--allow-self-intersections", "--report", report_path.string()});
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  EXPECT_NE(result.err.find("to the solid's surface (the input without the"), std::string::npos)
+      << result.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(report_path));
+  const double edge = report["options"]["finest_edge_length"].get<double>();
+  const int64_t internal = report["winding_solid"]["internal_triangles"].get<int64_t>();
+  EXPECT_GT(internal, 0);
+  const nlohmann::json& solid = report["fidelity"]["solid_surface"];
+  ASSERT_TRUE(solid.is_object());
+  EXPECT_EQ(solid["internal_triangles_left_out"].get<int64_t>(), internal);
+  // The inner caps lie up to about 0.5 inside the union; the surface of the solid is followed.
+  EXPECT_GT(report["fidelity"]["input_to_mesh"]["max"].get<double>(), 0.3);
+  EXPECT_LT(solid["input_to_mesh"]["max"].get<double>(), 2.0 * edge);
+  EXPECT_LT(solid["hausdorff_over_finest_edge"].get<double>(), 2.0);
 }
 
 // A region far smaller than the finest edge inside another gets no tet: no part is lost

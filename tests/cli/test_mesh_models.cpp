@@ -169,6 +169,16 @@ void mesh_dirty_and_judge(const DirtyCase& c) {
   const nlohmann::json report = nlohmann::json::parse(slurp(report_path));
   EXPECT_TRUE(report["winding_solid"]["used"].get<bool>());
   const double finest_edge = report["options"]["finest_edge_length"].get<double>();
+  // Triangles inside the solid: the fidelity also against the input without them, no farther.
+  const nlohmann::json& solid = report["fidelity"]["solid_surface"];
+  const int64_t internal = report["winding_solid"]["internal_triangles"].get<int64_t>();
+  EXPECT_EQ(solid.is_null(), internal == 0);
+  if (internal > 0) {
+    EXPECT_EQ(solid["internal_triangles_left_out"].get<int64_t>(), internal);
+    EXPECT_LE(solid["input_to_mesh"]["max"].get<double>(),
+              report["fidelity"]["input_to_mesh"]["max"].get<double>() +
+                  2e-4 * report["fidelity"]["bbox_diagonal"].get<double>());
+  }
   // A plate's boundary lies at a constant distance from its sheet, where the evaluator's
   // certificate refines the whole surface: a smaller sample budget keeps it to seconds.
   const std::vector<std::string> budget{"--max-samples", "200000"};
