@@ -383,7 +383,16 @@ ModelCheck check_model(BoundaryModel& model, const ModelCheckOptions& options) {
     check.warnings.push_back(
         fmt::format("{}: {} duplicate triangle(s)", model.source, check.defects.duplicate_triangles));
 
-  if (!options.allow_open) {
+  if (options.allow_open) {
+    // Not refused here, but said: the winding numbers of a surface take its orientation as given.
+    for (const RegionFacts& region : check.regions) {
+      if (region.id == 0 || region.oriented()) continue;
+      check.warnings.push_back(fmt::format(
+          "{}: the boundary of {} is not consistently oriented: {} edge(s) used twice in one direction (a "
+          "flipped patch?); its winding numbers take each triangle as it is oriented",
+          model.source, region_label(model, region.id), region.unbalanced_edges));
+    }
+  } else {
     // Name a real region before the exterior, whose boundary is the union of theirs.
     std::vector<RegionFacts> by_blame(check.regions.begin(), check.regions.end());
     std::stable_partition(by_blame.begin(), by_blame.end(), [](const RegionFacts& r) { return r.id != 0; });

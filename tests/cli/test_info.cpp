@@ -189,5 +189,27 @@ TEST(InfoNested, TwoClosedSurfacesGiveTwoNestedRegions) {
   EXPECT_NEAR(region(info, 1)["enclosed_volume"].get<double>(), 4.16826 - 0.176733, 1e-4);
 }
 
+// A closed surface with one face flipped is reported, not refused, and a warning says why the
+// mesher would refuse it (and that its winding numbers take the faces as they are).
+TEST(InfoDefects, FlippedFaceIsNamedInAWarning) {
+  const ScratchDir dir("flipped");
+  // An octahedron, outward but for its last face.
+  const auto input = dir.write("flipped.obj",
+                               "v 1 0 0\nv -1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\n"
+                               "f 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\nf 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 6 4\n");
+  const nlohmann::json info = info_of({input.string()});
+  EXPECT_FALSE(region(info, 1)["oriented"].get<bool>());
+  ASSERT_EQ(info["warnings"].size(), 1u) << info["warnings"].dump();
+  const std::string warning = info["warnings"][0].get<std::string>();
+  EXPECT_NE(warning.find("is not consistently oriented: 3 edge(s) used twice in one direction"),
+            std::string::npos)
+      << warning;
+  // The clean octahedron: no warning.
+  const auto clean = dir.write("clean.obj",
+                               "v 1 0 0\nv -1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\n"
+                               "f 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\nf 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 4 6\n");
+  EXPECT_TRUE(info_of({clean.string()})["warnings"].empty());
+}
+
 }  // namespace
 }  // namespace tetpress::testing
