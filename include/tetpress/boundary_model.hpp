@@ -49,8 +49,12 @@ struct BoundaryModel {
 // Bounding box of the referenced vertices.
 Box3 bounding_box(const BoundaryModel& model);
 
-// The triangles of `model` with the exterior on one side, as one region 1 (outward normals):
-// the boundary of the union of its regions.
+// Whether a triangle with these regions has the exterior on one side (is on the outer boundary).
+inline bool faces_exterior(const RegionPair& regions) {
+  return regions.from == 0 || regions.to == 0;
+}
+// The triangles of `model` with the exterior on one side (faces_exterior), in their order, as
+// one region 1 (outward normals): the boundary of the union of its regions.
 BoundaryModel outer_boundary(const BoundaryModel& model);
 // The triangles with region r on one side, as the boundary of one region 1 (outward normals).
 BoundaryModel region_boundary(const BoundaryModel& model, int32_t r);

@@ -43,7 +43,7 @@ BoundaryModel one_region_part(const BoundaryModel& model, const char* region_nam
 BoundaryModel outer_boundary(const BoundaryModel& model) {
   // Pointing out of M: a triangle whose `from` is the exterior is flipped.
   return one_region_part(model, "model", "outer boundary", [](const RegionPair& pair) {
-    if (pair.from != 0 && pair.to != 0) return 0;
+    if (!faces_exterior(pair)) return 0;
     return pair.from == 0 ? -1 : 1;
   });
 }

@@ -264,7 +264,7 @@ int64_t fix_inside_out_surfaces(BoundaryModel& model, int32_t region, std::vecto
   for (std::size_t t = 0; t < model.triangles.size(); ++t) {
     const RegionPair& pair = model.triangle_regions[t];
     if (orientation_in(pair, region) == 0) continue;
-    if (pair.from != 0 && pair.to != 0) return 0;  // touches another region: not a lone surface
+    if (!faces_exterior(pair)) return 0;  // touches another region: not a lone surface
     members.push_back(static_cast<int32_t>(t));
   }
   // Edge-connected components of the region's boundary.

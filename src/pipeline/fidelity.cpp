@@ -240,27 +240,29 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
       else if (excess_own > tolerance)
         for_own.emplace_back(excess_own, t);
     }
-    std::vector<std::size_t> chosen;
+    // The chosen triangles with their finer plans (the plan's count is the cost).
+    std::vector<std::pair<std::size_t, SamplePlan>> chosen;
     for (auto* suspects : {&for_all, &for_own}) {
       int64_t& budget = suspects == &for_all ? budget_all : budget_own;
       std::sort(suspects->begin(), suspects->end(), [](const auto& x, const auto& y) {
         return x.first != y.first ? x.first > y.first : x.second < y.second;
       });
       for (const auto& [excess, t] : *suspects) {
-        const int64_t cost =
-            sample_plan(corner(t, 0), corner(t, 1), corner(t, 2), spacing, halvings[t] + 1).count;
-        if (cost > budget) break;
-        budget -= cost;
-        chosen.push_back(t);
+        const SamplePlan finer =
+            sample_plan(corner(t, 0), corner(t, 1), corner(t, 2), spacing, halvings[t] + 1);
+        if (finer.count > budget) break;
+        budget -= finer.count;
+        chosen.emplace_back(t, finer);
       }
     }
     if (chosen.empty()) break;
     tbb::parallel_for(std::size_t{0}, chosen.size(), [&](std::size_t i) {
-      const std::size_t t = chosen[i];
-      plans[t] = sample_plan(corner(t, 0), corner(t, 1), corner(t, 2), spacing, ++halvings[t]);
+      const auto& [t, finer] = chosen[i];
+      plans[t] = finer;
+      ++halvings[t];
       measure(t);
     });
-    for (const std::size_t t : chosen) update_maxima(t);
+    for (const auto& [t, finer] : chosen) update_maxima(t);
   }
 
   OneSidedResult result;

@@ -603,20 +603,17 @@ class PipelineRun {
     stats_.solid_sheet_triangles = s.sheet;
     result_.internal_triangles.clear();
     if (s.internal > 0) {
-      // hull_ holds the input triangles with the exterior on a side, in their order.
+      // hull_ holds the input triangles that face the exterior, in their order.
       const std::vector<TriangleRole>& roles = solid_->roles();
       result_.internal_triangles.assign(model_.triangles.size(), 0);
       std::size_t k = 0;
-      for (std::size_t t = 0; t < model_.triangles.size() && k < roles.size(); ++t) {
-        const RegionPair& pair = model_.triangle_regions[t];
-        if (pair.from != 0 && pair.to != 0) continue;
-        result_.internal_triangles[t] = roles[k++] == TriangleRole::internal ? 1 : 0;
-      }
-    }
-    if (s.internal > 0)
+      for (std::size_t t = 0; t < model_.triangles.size() && k < roles.size(); ++t)
+        if (faces_exterior(model_.triangle_regions[t]))
+          result_.internal_triangles[t] = roles[k++] == TriangleRole::internal ? 1 : 0;
       spdlog::warn("{}: {} triangles lie inside the solid that the winding numbers give (self-intersections): they "
                    "are not meshed as boundary",
                    model_.source, s.internal);
+    }
     if (s.sheet > 0)
       spdlog::warn("{}: {} triangles enclose nothing (sheets): meshed as plates {:.3g} thick", model_.source, s.sheet,
                    2.0 * params.sheet_half_thickness);
