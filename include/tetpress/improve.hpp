@@ -118,10 +118,13 @@ struct ImproveParams {
   // rounds try, for each tet still below insertion_below_deg, to merge an end of one of its
   // edges (shortest first) into the other (src/improve/contraction.hpp), smooth the
   // kept end and its neighbours, and keep it only where the worst quality around rises; each
-  // such round then smooths and flips. The merged vertex is in no tet afterwards
-  // (ImproveResult::contracted).
+  // such round then smooths and flips, with vertex insertion again after the last rounds. They
+  // go on while a round contracts an edge or raises the worst quality by stall_quality_deg.
+  // The merged vertex is in no tet afterwards (ImproveResult::contracted). With 3 rounds that
+  // stopped at the first without a contraction, and no insertion after the last rounds:
+  // boxes_sphere -l 12 22.69 -> 24.82 degrees, -l 11 21.06 -> 23.11, saltdome -l 14 23.18 -> 24.09.
   bool contraction = true;
-  int contraction_rounds = 3;
+  int contraction_rounds = 6;
   int smoothing_iterations = 6;      // ascent steps per vertex per round
   int line_search_steps = 8;         // step halvings tried per ascent step
   double active_window_deg = 0.5;    // smoothing: tets within this of the worst steer the step

@@ -721,11 +721,16 @@ ImproveRound Schedule::open_round() {
   return ImproveRound{};
 }
 
+double Schedule::lowest_worklist_quality() const {
+  double lowest = params_.target_quality_deg;
+  for (const int32_t t : worklist_) lowest = std::min(lowest, quality_[at(t)]);
+  return lowest;
+}
+
 void Schedule::close_round(ImproveRound& round) {
   round.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - round_start_).count();
   round.worklist = static_cast<int64_t>(worklist_.size());
-  round.min_quality = params_.target_quality_deg;
-  for (const int32_t t : worklist_) round.min_quality = std::min(round.min_quality, quality_[at(t)]);
+  round.min_quality = lowest_worklist_quality();
   stats_.history.push_back(round);
 }
 
@@ -788,20 +793,25 @@ int Schedule::run() {
     ++rounds;
   }
   // Last resort for the tets still below insertion_below_deg: contraction, then a round of
-  // smoothing and flips around what it changed.
+  // smoothing and flips (vertex insertion again) around what it changed and over the worklist.
+  // The rounds go on while one contracts an edge or raises the worst quality.
+  late_rounds_ = false;
   if (params_.contraction && params_.flips) {
+    double best_last = lowest_worklist_quality();
     for (int c = 0; c < params_.contraction_rounds; ++c) {
       ImproveRound round = open_round();
       {
         const Stopwatch watch(stats_.contraction_seconds);
         round.flips = contract_worklist();
       }
-      if (round.flips == 0) break;
+      const int contracted = round.flips;
       rebuild_worklist(touched_);
       smoothing_step(round);
       flip_step(round);  // params_.flips holds here
       close_round(round);
       ++rounds;
+      if (contracted == 0 && !(round.min_quality > best_last + params_.stall_quality_deg)) break;
+      best_last = std::max(best_last, round.min_quality);
     }
   }
   return rounds;

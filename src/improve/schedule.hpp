@@ -48,6 +48,7 @@ class Schedule {
   void flip_step(ImproveRound& round);
   ImproveRound open_round();  // touched_ cleared, the round's clock started
   void close_round(ImproveRound& round);
+  double lowest_worklist_quality() const;  // the worst quality of the worklist (the target when empty)
   int64_t flip_worklist();
   // Splits an edge of t where that, with the new vertex and its neighbours smoothed, raises the
   // worst quality around it; undone otherwise. Returns whether it kept one.

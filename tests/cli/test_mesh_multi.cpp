@@ -185,14 +185,17 @@ INSTANTIATE_TEST_SUITE_P(AboutAMillionTets, MeshMultiFine,
 // with the label "slow". saltdome at level 13 is the regression of edge contraction: without it
 // two tets stay at 18.5 / 143.0 degrees where the junction of the exterior and two layers turns
 // round a vertical edge of the box (a halted vertex off that corner, merged into its neighbour
-// on the junction by the contraction).
+// on the junction by the contraction). boxes_sphere at level 12 is the regression of the last
+// rounds going on after the contractions while they raise the worst quality, with vertex
+// insertion: 22.69 / 134.61 degrees without, 24.82 / 130.40 with.
 const auto level_case_name = [](const auto& param) { return param.param.model + "_l" + std::to_string(param.param.level); };
 
 class MeshMultiLevels : public ::testing::TestWithParam<MultiCase> {};
 TEST_P(MeshMultiLevels, MeetTheFloorsAtEveryLevel) { mesh_and_judge(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(LevelSweep, MeshMultiLevels,
-                         ::testing::Values(MultiCase{"boxes_sphere", "", false, 12}, MultiCase{"boxes_sphere", "", false, 13},
+                         ::testing::Values(MultiCase{"boxes_sphere", "", false, 12, 24.0},
+                                           MultiCase{"boxes_sphere", "", false, 13},
                                            MultiCase{"saltdome", "", false, 13}),
                          level_case_name);
 
