@@ -119,7 +119,8 @@ struct ImproveParams {
   // edges (shortest first) into the other (src/improve/contraction.hpp), smooth the
   // kept end and its neighbours, and keep it only where the worst quality around rises; each
   // such round then smooths and flips, with vertex insertion again after the last rounds. They
-  // go on while a round contracts an edge or raises the worst quality by stall_quality_deg.
+  // stop after two rounds in a row that neither contract an edge nor raise the worst quality by
+  // stall_quality_deg (after one such round: a thin shell 0.035 -l 9 24.95 -> 24.06 degrees).
   // The merged vertex is in no tet afterwards (ImproveResult::contracted). With 3 rounds that
   // stopped at the first without a contraction, and no insertion after the last rounds:
   // boxes_sphere -l 12 22.69 -> 24.82 degrees, -l 11 21.06 -> 23.11, saltdome -l 14 23.18 -> 24.09.

@@ -794,10 +794,11 @@ int Schedule::run() {
   }
   // Last resort for the tets still below insertion_below_deg: contraction, then a round of
   // smoothing and flips (vertex insertion again) around what it changed and over the worklist.
-  // The rounds go on while one contracts an edge or raises the worst quality.
+  // The rounds stop after two in a row that neither contract an edge nor raise the worst quality.
   late_rounds_ = false;
   if (params_.contraction && params_.flips) {
     double best_last = lowest_worklist_quality();
+    int idle = 0;  // rounds in a row that neither contracted nor raised the worst quality
     for (int c = 0; c < params_.contraction_rounds; ++c) {
       ImproveRound round = open_round();
       {
@@ -810,7 +811,8 @@ int Schedule::run() {
       flip_step(round);  // params_.flips holds here
       close_round(round);
       ++rounds;
-      if (contracted == 0 && !(round.min_quality > best_last + params_.stall_quality_deg)) break;
+      idle = contracted == 0 && !(round.min_quality > best_last + params_.stall_quality_deg) ? idle + 1 : 0;
+      if (idle >= 2) break;
       best_last = std::max(best_last, round.min_quality);
     }
   }
