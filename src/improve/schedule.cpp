@@ -805,7 +805,7 @@ int Schedule::run() {
         const Stopwatch watch(stats_.contraction_seconds);
         round.flips = contract_worklist();
       }
-      const int contracted = round.flips;
+      const int64_t contracted = round.flips;
       rebuild_worklist(touched_);
       smoothing_step(round);
       flip_step(round);  // params_.flips holds here
