@@ -114,6 +114,27 @@ void BM_Nearest(benchmark::State& st) {
               (uniform ? " uniform" : " near"));
 }
 
+// Closest points near the boundary, started (range 1) from the triangle of the answer at a point
+// nearby (the same point moved by 0.1% of the diagonal), as the step loops and the smoothing do.
+void BM_ClosestHinted(benchmark::State& st) {
+  const int which = static_cast<int>(st.range(0));
+  const bool hinted = st.range(1) != 0;
+  const BoundaryDistance& bd = distance(which, DistanceStructure::bvh);
+  const auto& pts = data(which).near;
+  const double step = 0.001 * bounding_box(data(which).model).diagonal();
+  std::vector<int32_t> hints(pts.size(), -1);
+  if (hinted)
+    for (std::size_t k = 0; k < pts.size(); ++k)
+      hints[k] = bd.closest(pts[k] + Vec3{step, step, step}).triangle;
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const std::size_t k = i++ % pts.size();
+    benchmark::DoNotOptimize(bd.closest(pts[k], hints[k]));
+  }
+  st.SetItemsProcessed(static_cast<int64_t>(st.iterations()));
+  st.SetLabel(std::string(name(which)) + (hinted ? " hinted" : " from the root"));
+}
+
 void BM_AnyWithin(benchmark::State& st) {  // radius 1% of the diagonal, uniform points
   const int which = static_cast<int>(st.range(0));
   const auto s = static_cast<DistanceStructure>(st.range(1));
@@ -197,6 +218,7 @@ BENCHMARK(BM_CgalNearest)->ArgsProduct({{0, 1}, {0, 1}});
 
 BENCHMARK(BM_Build)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Nearest)->ArgsProduct({{0, 1}, {0, 1}, {0, 1}});
+BENCHMARK(BM_ClosestHinted)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_AnyWithin)->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_BruteForce)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
