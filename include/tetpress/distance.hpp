@@ -144,6 +144,10 @@ class BoundaryDistance {
   NearestResult nearest_between(const Vec3& p, int32_t a, int32_t b, int32_t hint = -1) const;
   // True when some triangle lies within `radius` of p (closed: distance <= radius).
   bool any_within(const Vec3& p, double radius) const;
+  // The same answer, trying triangle `witness` first (-1: none); where the answer is true
+  // and the BVH found it, `witness` becomes the triangle found (a query nearby is likely to
+  // have it within too).
+  bool any_within(const Vec3& p, double radius, int32_t& witness) const;
   // `values` (one per triangle, in the model's order) with their minima over this structure's
   // nodes, for any_within_below.
   TriangleMinima minima(std::vector<double> values) const;

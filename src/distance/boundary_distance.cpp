@@ -381,15 +381,19 @@ struct BoundaryDistance::Impl {
   // node counts) and `triangle_ok(t)`; without them every triangle counts.
   static constexpr auto kEvery = [](int32_t) { return true; };
 
+  // The first listed triangle within sqrt(r2) of p that triangle_ok accepts, or -1.
   template <class TriangleOk>
-  bool within_leaf(const Vec3& p, double r2, const int32_t* b, const int32_t* e,
-                   const TriangleOk& triangle_ok) const {
+  int32_t within_leaf(const Vec3& p, double r2, const int32_t* b, const int32_t* e,
+                      const TriangleOk& triangle_ok) const {
     for (; b != e; ++b) {
       if (!triangle_ok(*b)) continue;
-      const auto& v = corners[*b];
-      if (closest_point_on_triangle(p, v[0], v[1], v[2]).squared_distance <= r2) return true;
+      if (within(p, r2, *b)) return *b;
     }
-    return false;
+    return -1;
+  }
+  bool within(const Vec3& p, double r2, int32_t t) const {
+    const auto& v = corners[static_cast<std::size_t>(t)];
+    return closest_point_on_triangle(p, v[0], v[1], v[2]).squared_distance <= r2;
   }
 
   template <class NodeOk, class TriangleOk>
@@ -418,7 +422,7 @@ struct BoundaryDistance::Impl {
       const OctNode& node = nodes[e.node];
       if (node.first_child < 0) {
         if (within_leaf(p, r2, leaf_triangles.data() + node.begin, leaf_triangles.data() + node.end,
-                        triangle_ok)) {
+                        triangle_ok) >= 0) {
           return true;
         }
         continue;
@@ -436,10 +440,15 @@ struct BoundaryDistance::Impl {
     return false;
   }
 
+  // A triangle that node_ok and triangle_ok accept within `radius` of p: its index, or
+  // kUnnamed where a node's box lies within the radius (some accepted triangle below it is
+  // within, but with the filters not one named here); -1 when there is none. Without filters
+  // the answer is always a triangle.
+  static constexpr int32_t kUnnamed = -2;
   template <class NodeOk, class TriangleOk>
-  bool any_within_bvh(const Vec3& p, double radius, const NodeOk& node_ok,
-                      const TriangleOk& triangle_ok) const {
-    if (bvh.nodes.empty()) return false;
+  int32_t within_bvh(const Vec3& p, double radius, const NodeOk& node_ok, const TriangleOk& triangle_ok,
+                     bool filtered) const {
+    if (bvh.nodes.empty()) return -1;
     const double r2 = radius * radius;
     int32_t stack[128];
     int top = 0;
@@ -448,17 +457,23 @@ struct BoundaryDistance::Impl {
       const int32_t index = stack[--top];
       const auto& node = bvh.nodes[static_cast<std::size_t>(index)];
       if (!node_ok(index) || node.box.squared_distance(p) > r2) continue;
-      if (farthest_squared(p, node.box.min, node.box.max) <= r2) return true;
+      if (farthest_squared(p, node.box.min, node.box.max) <= r2)
+        return filtered ? kUnnamed : bvh.order[node.begin];
       if (node.first_child < 0) {
-        if (within_leaf(p, r2, bvh.order.data() + node.begin, bvh.order.data() + node.end, triangle_ok)) {
-          return true;
-        }
+        const int32_t t =
+            within_leaf(p, r2, bvh.order.data() + node.begin, bvh.order.data() + node.end, triangle_ok);
+        if (t >= 0) return t;
         continue;
       }
       stack[top++] = node.first_child + 1;
       stack[top++] = node.first_child;
     }
-    return false;
+    return -1;
+  }
+  template <class NodeOk, class TriangleOk>
+  bool any_within_bvh(const Vec3& p, double radius, const NodeOk& node_ok,
+                      const TriangleOk& triangle_ok) const {
+    return within_bvh(p, radius, node_ok, triangle_ok, true) != -1;
   }
 };
 
@@ -615,6 +630,20 @@ bool BoundaryDistance::any_within(const Vec3& p, double radius) const {
   return impl_->params.structure == DistanceStructure::bvh
              ? impl_->any_within_bvh(p, radius, Impl::kEvery, Impl::kEvery)
              : impl_->any_within_octree(p, radius, Impl::kEvery, Impl::kEvery);
+}
+
+bool BoundaryDistance::any_within(const Vec3& p, double radius, int32_t& witness) const {
+  if (!(radius >= 0.0)) return false;
+  const Impl& m = *impl_;
+  const double r2 = radius * radius;
+  if (witness >= 0 && static_cast<std::size_t>(witness) < m.corners.size() && m.within(p, r2, witness))
+    return true;
+  if (m.params.structure != DistanceStructure::bvh)
+    return m.any_within_octree(p, radius, Impl::kEvery, Impl::kEvery);
+  const int32_t found = m.within_bvh(p, radius, Impl::kEvery, Impl::kEvery, false);
+  if (found < 0) return false;
+  witness = found;
+  return true;
 }
 
 TriangleMinima BoundaryDistance::minima(std::vector<double> values) const {

@@ -501,19 +501,22 @@ class PipelineRun {
     report(progress_, stage_name("grid"), 0.0);
     const double finest_edge = stats_.finest_edge_length;
     FreshDecisions fresh_decisions;
+    // Per thread, the triangle of its last radius query that found one: its tets come one
+    // after another in space, so it is mostly within the next one's radius too.
+    tbb::enumerable_thread_specific<int32_t> witness(-1);
     {
       const StageClock clock(stats_, "grid");
       const BmtCriterion criterion = [&](const Vec3& centroid, double radius) {
         // The paper's criterion down to the finest level (per triangle with a sizing, and
         // there only where the input is not flat enough for the tolerance).
         if (sizing_) {
-          if (!distance_->any_within(centroid, radius)) return false;
+          if (!distance_->any_within(centroid, radius, witness.local())) return false;
           const double edge = radius / (1.0 + 1e-9);
           if (sizing_->required_within(centroid, radius, edge)) return true;
           if (sizing_->finer_within(centroid, radius, edge))
             return flat_enough_memo(centroid, radius, fresh_decisions);
         } else if (radius > finest_edge * (1.0 + 1e-9)) {
-          return distance_->any_within(centroid, radius);
+          return distance_->any_within(centroid, radius, witness.local());
         }
         // Thin parts: split where the nearest triangle is thinner than the radius. That one lies
         // within the radius, so where no thinner triangle does (nor, then, any triangle at all:

@@ -242,6 +242,21 @@ TEST(BoundaryDistance, TwoBoxesSidesAndInterface) {
       EXPECT_EQ(d.winding_numbers().region_of_exact(k.p), k.region);
       EXPECT_EQ(d.any_within(k.p, k.dist * 1.0001), true);
       EXPECT_EQ(d.any_within(k.p, k.dist * 0.9999), false);
+      // With a witness: the same answers; a found triangle becomes the witness, a miss keeps it.
+      for (const int32_t start : {-1, 0, r.triangle}) {
+        int32_t witness = start;
+        EXPECT_TRUE(d.any_within(k.p, k.dist * 1.0001, witness));
+        if (structure == DistanceStructure::bvh) {  // the triangle found, within the radius
+          ASSERT_GE(witness, 0);
+          const Triangle& t = m.triangles[static_cast<std::size_t>(witness)];
+          EXPECT_LE(closest_point_on_triangle(k.p, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]])
+                        .squared_distance,
+                    k.dist * 1.0001 * k.dist * 1.0001);
+        }
+        int32_t kept = start;
+        EXPECT_FALSE(d.any_within(k.p, k.dist * 0.9999, kept));
+        EXPECT_EQ(kept, start);
+      }
     }
     // The interface 1|2 is the square x = 1.
     const NearestResult i = d.nearest_between({0.2, 0.5, 0.5}, 2, 1);
