@@ -8,9 +8,9 @@
 // with the dihedral angles and the radius ratio (3 r_in / r_circ) of ../shared/tools/tetquality,
 // w = max_angle_weight, rho = radius_ratio_weight (w = 0.5: q >= 25 means theta_min >= 25 and
 // theta_max <= 130; rho = 250: radius ratio >= 0.1, which rules out needles, tets whose
-// dihedral angles are fine but whose four corners lie near a line). A tet whose 6V <= 1e-12 * longest edge^3 is invalid (q = -inf); that
-// floor is far above the rounding error of the determinant (< 1e-15 l^3), so every tet the
-// stage accepts is positively oriented by exact arithmetic too (checked at the end with the
+// dihedral angles are fine but whose four corners lie near a line). A tet whose 6V <= 1e-12 * longest edge^3
+// is invalid (q = -inf); that floor is far above the rounding error of the determinant (< 1e-15 l^3), so
+// every tet the stage accepts is positively oriented by exact arithmetic too (checked at the end with the
 // exact predicate).
 //
 // The worklist: the tets with q < target_quality_deg. Each round
@@ -37,7 +37,7 @@
 // 493K tets below the target; the stage takes 17.6 s instead of 30.6 s).
 // New tets below the target join the worklist. The stage ends when a round changes nothing,
 // when stall_rounds rounds in a row neither raise the worst quality nor shrink the worklist,
-// or after max_rounds. The tets still below insertion_below_deg then get a last resort: edge
+// or after max_rounds. The tets still below contraction_below_deg then get a last resort: edge
 // contraction (contraction_rounds), e.g. a flat tet on an interface at a corner of the hull
 // where a junction curve turns, whose four corners are all on the interface: no flip, move or
 // split helps there, merging a curve vertex into the corner does (saltdome -l 13).
@@ -115,7 +115,7 @@ struct ImproveParams {
   bool insertion = true;
   double insertion_below_deg = 25.0;
   // Edge contraction, the last resort: after the rounds above, up to contraction_rounds
-  // rounds try, for each tet still below insertion_below_deg, to merge an end of one of its
+  // rounds try, for each tet still below contraction_below_deg, to merge an end of one of its
   // edges (shortest first) into the other (src/improve/contraction.hpp), smooth the
   // kept end and its neighbours, and keep it only where the worst quality around rises; each
   // such round then smooths and flips, with vertex insertion again after the last rounds. They
@@ -126,6 +126,7 @@ struct ImproveParams {
   // boxes_sphere -l 12 22.69 -> 24.82 degrees, -l 11 21.06 -> 23.11, saltdome -l 14 23.18 -> 24.09.
   bool contraction = true;
   int contraction_rounds = 6;
+  double contraction_below_deg = 25.0;  // tetpress: the target for one region (MeshOptions)
   int smoothing_iterations = 6;      // ascent steps per vertex per round
   int line_search_steps = 8;         // step halvings tried per ascent step
   double active_window_deg = 0.5;    // smoothing: tets within this of the worst steer the step

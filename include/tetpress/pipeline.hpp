@@ -84,6 +84,16 @@ struct MeshOptions {
   // -> 3.1 s). Several regions: 20 (10 cost angles there: boxes_sphere -l 12 22.7 -> 21.3 deg).
   int one_region_stall_steps = 10;
   int multi_region_stall_steps = 20;
+  // The improvement's last resort (ImproveParams::contraction_below_deg) for one region: every
+  // tet still below the target (27.5), not only those below 25. Same run, 25 -> 27.5, min /
+  // max dihedral: spot -e 0.5% 26.88 / 125.57 -> 27.19 / 125.20, fandisk -e 0.5% 26.59 /
+  // 125.86 -> 27.32 / 125.35, -l 14 26.75 -> 27.50, -l 15 25.98 -> 27.50, cheburashka -e 0.5%
+  // 24.31 / 131.38 -> 27.10 / 125.71, rocker-arm -l 15 26.16 -> 27.50, homer -e 1% 26.42 ->
+  // 26.71, cow -e 1% 25.62 -> 26.45, beast 25.22 -> 26.02; the improvement 0.79 -> 0.85 s on
+  // spot. Several regions keep 25 (ImproveParams' default): at the target, over 25 cases, most
+  // rose by up to 1.8 degrees, but ids 1/5/9 -l 11 fell 25.28 -> 21.44 and the improvement
+  // took 2-3x as long (saltdome -l 13 5.9 -> 15.9 s).
+  double one_region_contraction_below_deg = 27.5;
   // An open or self-intersecting model: the solid it evidently encloses comes from its winding
   // numbers (WindingSolid): parts inside other parts are no target, sheets become plates of
   // this half thickness (in finest edges), holes get w = 1/2 caps.

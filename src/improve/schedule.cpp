@@ -676,7 +676,8 @@ bool Schedule::try_contraction(int32_t t) {
 int64_t Schedule::contract_worklist() {
   std::vector<std::pair<double, int32_t>> ranked;
   for (const int32_t t : worklist_)
-    if (topology_.alive(t) && quality_[at(t)] < params_.insertion_below_deg) ranked.emplace_back(quality_[at(t)], t);
+    if (topology_.alive(t) && quality_[at(t)] < params_.contraction_below_deg)
+      ranked.emplace_back(quality_[at(t)], t);
   std::sort(ranked.begin(), ranked.end());
   int64_t contractions = 0;
   if (contraction_tried_.size() < topology_.slot_count())
@@ -792,7 +793,7 @@ int Schedule::run() {
     close_round(round);
     ++rounds;
   }
-  // Last resort for the tets still below insertion_below_deg: contraction, then a round of
+  // Last resort for the tets still below contraction_below_deg: contraction, then a round of
   // smoothing and flips (vertex insertion again) around what it changed and over the worklist.
   // The rounds stop after two in a row that neither contract an edge nor raise the worst quality.
   late_rounds_ = false;

@@ -57,7 +57,7 @@ class Schedule {
   // with the kept end and its neighbours smoothed, raises the worst quality around it; undone
   // otherwise. Returns whether it kept one.
   bool try_contraction(int32_t t);
-  int64_t contract_worklist();  // try_contraction for the worklist tets below insertion_below_deg
+  int64_t contract_worklist();  // try_contraction for the worklist tets below contraction_below_deg
   // The pieces of a tried local edit (insertion, contraction): the tets around some vertices
   // (sorted slots), their lowest quality (stored, or computed from the positions now), the
   // smoothing of the edit's centre and its neighbours (centre, each of `around`, centre again;

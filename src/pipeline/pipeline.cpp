@@ -841,6 +841,8 @@ class PipelineRun {
     if (stats_.multi_region) {
       params.last_pending_floor_deg = std::min(params.last_pending_floor_deg, options_.multi_region_last_pending_floor_deg);
       params.volume_tolerance = options_.multi_region_volume_tolerance;
+    } else {
+      params.contraction_below_deg = options_.one_region_contraction_below_deg;
     }
     const std::size_t n = result_.mesh.vertices.size();
     const ImproveResult improved = improve_mesh(result_.mesh, constraints, params);

@@ -112,13 +112,17 @@ INSTANTIATE_TEST_SUITE_P(AboutAMillionTets, MeshModelsFine,
 // level): 12, 13, 14 in CI; 15 to 19 (up to 3.7M tets) with `ctest -L slow`. At 13 the grid's
 // diamonds become BCC tets: 27 / 125.5 degrees there (measured 27.39 / 125.21 on spot,
 // 27.56 / 124.99 on fandisk, 27.53 / 125.00 on rocker-arm; 26.44 / 127.04, 25.81 / 128.29 and
-// 26.50 / 127.01 without the flips).
+// 26.50 / 127.01 without the flips). At 12 and 14 the same floors since the last resort of the
+// improvement works on every tet below its target for one region (27.33 / 125.10 and
+// 27.50 / 125.00 on spot; 26.78 / 125.66 and 26.87 / 125.83 when it took those below 25 only).
 class MeshLevels : public ::testing::TestWithParam<MeshCase> {};
 TEST_P(MeshLevels, MeetTheFloorsAtEveryLevel) { mesh_and_judge(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(LevelSweep, MeshLevels,
-                         ::testing::Values(MeshCase{"spot", "", 12}, MeshCase{"spot", "", 13, 27.0, 125.5},
-                                           MeshCase{"spot", "", 14}, MeshCase{"fandisk", "", 13, 27.0, 125.5},
+                         ::testing::Values(MeshCase{"spot", "", 12, 27.0, 125.5},
+                                           MeshCase{"spot", "", 13, 27.0, 125.5},
+                                           MeshCase{"spot", "", 14, 27.0, 125.5},
+                                           MeshCase{"fandisk", "", 13, 27.0, 125.5},
                                            MeshCase{"rocker-arm", "", 13, 27.0, 125.5}),
                          case_name);
 
