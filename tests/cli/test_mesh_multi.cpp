@@ -31,6 +31,9 @@ struct MultiCase {
   // The floors of issue 9 for several regions.
   double min_dihedral = 20.0;
   double max_dihedral = 140.0;
+  // Non-empty: not a shared model but a cylinder cut at these angles (degrees) into one region
+  // per sector, written by tests/cli/make_sectors.py (its manifest is the input).
+  std::string sectors{};
 };
 std::string resolution(const MultiCase& c) { return c.level > 0 ? "-l " + std::to_string(c.level) : "-e " + c.edge_length; }
 void PrintTo(const MultiCase& c, std::ostream* os) { *os << c.model << " " << resolution(c); }
@@ -61,10 +64,19 @@ nlohmann::json last_json_line(const std::string& out) {
 
 void mesh_and_judge(const MultiCase& c) {
   const ScratchDir dir("multi");
-  const std::string folder = data_dir + "/multi/" + c.model + "/";
+  std::string folder = data_dir + "/multi/" + c.model + "/";
+  std::string input = folder + c.model + ".msh";
+  if (!c.sectors.empty()) {
+    folder = dir.file("sectors").string() + "/";
+    const ProcessResult made = run_process(
+        "/usr/bin/python3",
+        std::vector<std::string>{TETPRESS_SOURCE_DIR "/tests/cli/make_sectors.py", folder, c.sectors});
+    ASSERT_EQ(made.exit_status, 0) << made.err;
+    input = folder + "multi.json";
+  }
   const auto out = dir.file("mesh.msh");
   const auto report_path = dir.file("report.json");
-  const ProcessResult run = run_tetpress({folder + c.model + ".msh", "-o", out.string(), c.level > 0 ? "-l" : "-e",
+  const ProcessResult run = run_tetpress({input, "-o", out.string(), c.level > 0 ? "-l" : "-e",
                                           c.level > 0 ? std::to_string(c.level) : c.edge_length, "--report",
                                           report_path.string(), "-q"});
   ASSERT_EQ(run.exit_status, 0) << run.err;
@@ -197,6 +209,20 @@ INSTANTIATE_TEST_SUITE_P(LevelSweep, MeshMultiLevels,
                          ::testing::Values(MultiCase{"boxes_sphere", "", false, 12, 24.0},
                                            MultiCase{"boxes_sphere", "", false, 13},
                                            MultiCase{"saltdome", "", false, 13}),
+                         level_case_name);
+
+// Models made here: a cylinder cut through its axis into sectors of 30, 150 and 180 degrees
+// (three regions on one junction curve, a 30-degree wedge along it: 23.65 / 132.66 degrees
+// measured) and into four quarters (four regions on one curve: 25.71 / 128.58).
+class MeshMultiSectors : public ::testing::TestWithParam<MultiCase> {};
+TEST_P(MeshMultiSectors, MeetTheFloorsOfTheProject) {
+  mesh_and_judge(GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(MadeHere, MeshMultiSectors,
+                         ::testing::Values(MultiCase{"sectors_30_150_180", "", false, 11, 22.0, 135.0,
+                                                     "0,30,180"},
+                                           MultiCase{"quarters", "", false, 12, 24.0, 131.0, "0,90,180,270"}),
                          level_case_name);
 
 class MeshMultiLevelsFine : public ::testing::TestWithParam<MultiCase> {};
