@@ -201,7 +201,7 @@ TEST_P(Models, QueriesMatchBruteForce) {
       }
       const double radius = 0.05 * diag * static_cast<double>(i % 7);
       EXPECT_EQ(d.any_within(p, radius), b.d2 <= radius * radius);
-      // A witness from the last point, or any triangle: the same answer.
+      // With this point's nearest triangle, or any triangle, as the witness: the same answer.
       int32_t witness = i % 3 == 0 ? static_cast<int32_t>((i * 7919) % m.triangles.size()) : last_triangle;
       EXPECT_EQ(d.any_within(p, radius, witness), b.d2 <= radius * radius) << i;
       if (i % (structure == DistanceStructure::octree ? 8 : 32) == 0) {
