@@ -122,6 +122,27 @@ std::vector<int32_t> region_ids(const BoundaryModel& model) {
   return ids;
 }
 
+// Per vertex, the input triangle of its last nearest-point answer, where its next search starts:
+// only a start (the answer is the least (distance, index) either way), so threads that share a
+// slot (vertices inserted from one parent) may overwrite each other's, and an id out of range
+// has none.
+class TriangleHints {
+ public:
+  explicit TriangleHints(std::size_t vertices) : slots_(vertices, -1) {}
+  int32_t get(int32_t v) const {
+    const auto slot = static_cast<std::size_t>(v);
+    return slot < slots_.size() ? std::atomic_ref<int32_t>(slots_[slot]).load(std::memory_order_relaxed) : -1;
+  }
+  void set(int32_t v, int32_t triangle) const {
+    const auto slot = static_cast<std::size_t>(v);
+    if (slot < slots_.size())
+      std::atomic_ref<int32_t>(slots_[slot]).store(triangle, std::memory_order_relaxed);
+  }
+
+ private:
+  mutable std::vector<int32_t> slots_;
+};
+
 // The input surfaces the marked vertices of a labelled d-mesh are pushed onto: per vertex its
 // label set, the interface of two labels, the junction of three or more, else (the labels
 // meet nowhere in the input) the nearest interface among them.
@@ -132,7 +153,7 @@ class RegionTargets {
         distance_(distance),
         junctions_(model),
         labels_(std::move(labels)),
-        last_triangle_(labels_.size(), -1) {
+        hints_(labels_.size()) {
     for (const RegionPair& pair : model.triangle_regions) {
       if (pair.from < 0 || pair.from >= 64 || pair.to < 0 || pair.to >= 64) continue;
       pairs_.push_back(region_bit(pair.from) | region_bit(pair.to));
@@ -179,16 +200,14 @@ class RegionTargets {
     const uint64_t mask = labels_[static_cast<std::size_t>(vertex)];
     if (std::popcount(mask) == 2 && has_pair(mask)) {
       const int32_t a = std::countr_zero(mask), b = 63 - std::countl_zero(mask);
-      // The vertex's last nearest triangle starts the search (the same answer, sooner).
-      std::atomic_ref<int32_t> hint(last_triangle_[static_cast<std::size_t>(vertex)]);
       if (direction != nullptr) {  // a projection: no side needed
-        const NearestResult r = distance_.closest_between(p, a, b, hint.load(std::memory_order_relaxed));
-        hint.store(r.triangle, std::memory_order_relaxed);
+        const NearestResult r = distance_.closest_between(p, a, b, hints_.get(vertex));
+        hints_.set(vertex, r.triangle);
         *direction = triangle_normal(r.triangle);
         return {r.closest, r.distance, false};
       }
-      const NearestResult r = distance_.nearest_between(p, a, b, hint.load(std::memory_order_relaxed));
-      hint.store(r.triangle, std::memory_order_relaxed);
+      const NearestResult r = distance_.nearest_between(p, a, b, hints_.get(vertex));
+      hints_.set(vertex, r.triangle);
       return {r.closest, r.region == b ? -r.distance : r.distance, false};
     }
     if (has_junction_point(mask)) {  // four or more labels where four or more regions meet
@@ -246,10 +265,7 @@ class RegionTargets {
   JunctionCurves junctions_;
   std::vector<uint64_t> labels_;
   std::vector<RegionMask> pairs_;  // the region pairs of the input triangles, sorted
-  // Per vertex, the input triangle of its last interface answer: only a search's start (the
-  // answer does not depend on it), so threads that share a slot (vertices inserted from one
-  // parent) may overwrite each other's.
-  mutable std::vector<int32_t> last_triangle_;
+  TriangleHints hints_;            // of the interface answers
 };
 
 // Per region id (< 64): the volume its input triangles enclose (their normals point out of
@@ -806,19 +822,14 @@ class PipelineRun {
         constraints.pending[v] = 1;
       }
     }
-    // Per vertex, the triangle of its last answer starts its next search (the same answer).
-    auto last_triangle = std::make_shared<std::vector<int32_t>>(n, -1);
-    constraints.target = [this, last_triangle](int32_t v, const Vec3& p) {
+    auto hints = std::make_shared<const TriangleHints>(n);
+    constraints.target = [this, hints](int32_t v, const Vec3& p) {
       if (solid_) {
         const SolidTarget target = solid_->nearest_point(p);
         return ConstraintPoint{target.closest, target.normal};
       }
-      int32_t spare = -1;
-      std::atomic_ref<int32_t> hint(static_cast<std::size_t>(v) < last_triangle->size()
-                                        ? (*last_triangle)[static_cast<std::size_t>(v)]
-                                        : spare);
-      const NearestResult nearest = hull_distance_->closest(p, hint.load(std::memory_order_relaxed));
-      hint.store(nearest.triangle, std::memory_order_relaxed);
+      const NearestResult nearest = hull_distance_->closest(p, hints->get(v));
+      hints->set(v, nearest.triangle);
       const Triangle& t = hull_.triangles[static_cast<std::size_t>(nearest.triangle)];
       const auto& x = hull_.vertices;
       return ConstraintPoint{nearest.closest,
