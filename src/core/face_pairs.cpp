@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <climits>
+#include <utility>
 
 namespace tetpress {
 namespace {
@@ -22,13 +24,30 @@ struct BucketEntry {
   }
 };
 
+// The three corners of face k of t (the one opposite corner k), increasing.
 std::array<int32_t, 3> sorted_face(const Tet& t, int k) {
-  std::array<int32_t, 3> f{};
-  int m = 0;
-  for (int j = 0; j < 4; ++j)
-    if (j != k) f[static_cast<std::size_t>(m++)] = t[static_cast<std::size_t>(j)];
-  std::sort(f.begin(), f.end());
-  return f;
+  int32_t a = t[static_cast<std::size_t>((k + 1) & 3)];
+  int32_t b = t[static_cast<std::size_t>((k + 2) & 3)];
+  int32_t c = t[static_cast<std::size_t>((k + 3) & 3)];
+  if (a > b) std::swap(a, b);
+  if (b > c) std::swap(b, c);
+  if (a > b) std::swap(a, b);
+  return {a, b, c};
+}
+
+// The smallest corner of each of t's four faces: the tet's smallest, but for the face opposite
+// it, whose smallest is the tet's second smallest.
+std::array<int32_t, 4> smallest_of_faces(const Tet& t) {
+  int first = 0;
+  for (int k = 1; k < 4; ++k)
+    if (t[static_cast<std::size_t>(k)] < t[static_cast<std::size_t>(first)]) first = k;
+  int32_t second = INT32_MAX;
+  for (int k = 0; k < 4; ++k)
+    if (k != first) second = std::min(second, t[static_cast<std::size_t>(k)]);
+  const int32_t smallest = t[static_cast<std::size_t>(first)];
+  std::array<int32_t, 4> out{smallest, smallest, smallest, smallest};
+  out[static_cast<std::size_t>(first)] = second;
+  return out;
 }
 
 }  // namespace
@@ -40,8 +59,8 @@ FacePairs face_pairs(const std::vector<Tet>& tets, std::size_t vertex_count) {
   std::vector<uint32_t> start(vertex_count + 1, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size(), 4096), [&](const auto& r) {
     for (std::size_t t = r.begin(); t != r.end(); ++t)
-      for (int k = 0; k < 4; ++k)
-        std::atomic_ref<uint32_t>(start[static_cast<std::size_t>(sorted_face(tets[t], k)[0]) + 1])
+      for (const int32_t smallest : smallest_of_faces(tets[t]))
+        std::atomic_ref<uint32_t>(start[static_cast<std::size_t>(smallest) + 1])
             .fetch_add(1, std::memory_order_relaxed);
   });
   for (std::size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
@@ -52,10 +71,11 @@ FacePairs face_pairs(const std::vector<Tet>& tets, std::size_t vertex_count) {
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size(), 4096), [&](const auto& r) {
       for (std::size_t t = r.begin(); t != r.end(); ++t) {
+        const std::array<int32_t, 4> smallest = smallest_of_faces(tets[t]);
         for (int k = 0; k < 4; ++k) {
-          const int32_t smallest = sorted_face(tets[t], k)[0];
           const uint32_t place =
-              std::atomic_ref<uint32_t>(fill[static_cast<std::size_t>(smallest)]).fetch_add(1, std::memory_order_relaxed);
+              std::atomic_ref<uint32_t>(fill[static_cast<std::size_t>(smallest[static_cast<std::size_t>(k)])])
+                  .fetch_add(1, std::memory_order_relaxed);
           bucketed[place] = static_cast<int32_t>(4 * t) + k;
         }
       }
