@@ -40,7 +40,9 @@
 // or after max_rounds. The tets still below contraction_below_deg then get a last resort: edge
 // contraction (contraction_rounds), e.g. a flat tet on an interface at a corner of the hull
 // where a junction curve turns, whose four corners are all on the interface: no flip, move or
-// split helps there, merging a curve vertex into the corner does (saltdome -l 13).
+// split helps there, merging a curve vertex into the corner does (saltdome -l 13). With
+// polish_target_deg above the target, the rounds and the last resort then run again with the
+// worklist of the tets below it, placement keeping every star at its own quality.
 //
 // Fidelity: a surface vertex stays on its surface (every accepted position is a projection),
 // and a smoothing call moves it only where every incident surface edge keeps its midpoint within
@@ -127,6 +129,12 @@ struct ImproveParams {
   bool contraction = true;
   int contraction_rounds = 6;
   double contraction_below_deg = 25.0;  // tetpress: the target for one region (MeshOptions)
+  // The polish (when above target_quality_deg): after the last resort, the rounds and the last
+  // resort again with this target (and contraction below it), pending vertices placed only
+  // where their star keeps its quality. Every edit then keeps or raises the worst quality
+  // around it, so the polish cannot lower the mesh's worst q. 0: none; tetpress uses it for one
+  // region (MeshOptions::one_region_polish_target_deg).
+  double polish_target_deg = 0.0;
   int smoothing_iterations = 6;      // ascent steps per vertex per round
   int line_search_steps = 8;         // step halvings tried per ascent step
   double active_window_deg = 0.5;    // smoothing: tets within this of the worst steer the step

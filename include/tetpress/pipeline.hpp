@@ -94,6 +94,17 @@ struct MeshOptions {
   // rose by up to 1.8 degrees, but ids 1/5/9 -l 11 fell 25.28 -> 21.44 and the improvement
   // took 2-3x as long (saltdome -l 13 5.9 -> 15.9 s).
   double one_region_contraction_below_deg = 27.5;
+  // The improvement's polish (ImproveParams::polish_target_deg) for one region: after the
+  // rounds at the target, the same again for every tet below 28.5 (q: the max dihedral then
+  // stays below 123 where it is reached), never lowering the worst tet. 0: none. Over 24
+  // one-region cases (levels 11-15, -e 1% and 0.5%, dirty models), none worse, min / max
+  // dihedral: spot -e 0.5% 27.19 / 125.20 -> 28.28 / 123.47, fandisk -e 0.5% 27.32 / 125.35 ->
+  // 28.11 / 123.50, cheburashka -e 0.5% 27.10 / 125.71 -> 28.28 / 123.77, homer -e 1% 26.71 /
+  // 127.18 -> 27.77 / 123.89, spot -l 14 27.50 / 125.00 -> 28.44 / 123.00; the improvement took
+  // 1.2-1.5x as long (spot -e 0.5% 1.15 -> 1.59 s). A target of 28.5 from the start instead
+  // fell on two (fandisk -l 15 27.50 -> 26.81, cow 26.45 -> 25.18): its placements may lower a
+  // star down to pending_floor_deg.
+  double one_region_polish_target_deg = 28.5;
   // An open or self-intersecting model: the solid it evidently encloses comes from its winding
   // numbers (WindingSolid): parts inside other parts are no target, sheets become plates of
   // this half thickness (in finest edges), holes get w = 1/2 caps.
@@ -136,6 +147,7 @@ struct PipelineStats {
   // Improvement (when run).
   bool improved = false;
   double improve_target_deg = 0.0;  // the quality target it worked toward
+  double improve_polish_target_deg = 0.0;  // and its polish's (0: none)
   ImproveStats improve;
   // Several regions: the labelling of the d-mesh, and how the targets were found.
   bool multi_region = false;

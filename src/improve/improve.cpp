@@ -72,10 +72,15 @@ void check_inputs(const TetMesh& mesh, const ImproveConstraints& c, const Improv
   for (const VertexRole r : c.role) constrained = constrained || r == VertexRole::surface || r == VertexRole::curve;
   if (constrained && !c.target)
     throw InvalidInput("improve: surface, curve or pending vertices given without a target function");
-  if (!(p.max_angle_weight >= 0.0) || !(p.radius_ratio_weight >= 0.0) || !std::isfinite(p.target_quality_deg) || !(p.feature_tolerance >= 0.0) || !(p.boundary_flatness >= 0.0) ||
-      !(p.min_improvement_deg > 0.0) || !std::isfinite(p.pending_floor_deg) || !std::isfinite(p.last_pending_floor_deg))
-    throw InvalidInput("improve: max_angle_weight, radius_ratio_weight and feature_tolerance must be >= 0, min_improvement_deg > 0, "
-                       "target_quality_deg, pending_floor_deg and last_pending_floor_deg finite");
+  if (!(p.max_angle_weight >= 0.0) || !(p.radius_ratio_weight >= 0.0) ||
+      !std::isfinite(p.target_quality_deg) || !(p.feature_tolerance >= 0.0) ||
+      !(p.boundary_flatness >= 0.0) || !(p.min_improvement_deg > 0.0) ||
+      !std::isfinite(p.pending_floor_deg) || !std::isfinite(p.last_pending_floor_deg) ||
+      !std::isfinite(p.polish_target_deg))
+    throw InvalidInput(
+        "improve: max_angle_weight, radius_ratio_weight and feature_tolerance must be >= 0, "
+        "min_improvement_deg > 0, "
+        "target_quality_deg, polish_target_deg, pending_floor_deg and last_pending_floor_deg finite");
   if (p.max_rounds < 0 || p.stall_rounds < 1 || !(p.stall_quality_deg >= 0.0) || p.smoothing_iterations < 0 || p.line_search_steps < 0 || p.max_ring < 3 || p.max_ring > 15 ||
       p.last_rounds < 0 || p.flips_first_rounds < 0 || p.flip_chunk < 0)
     throw InvalidInput("improve: rounds, iterations, steps and flip_chunk must be >= 0 and max_ring in [3, 15]");

@@ -52,6 +52,8 @@ Schedule::Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const I
       params_(params),
       stats_(stats) {
   input_vertices_ = positions_.size();
+  target_deg_ = params.target_quality_deg;
+  contraction_below_deg_ = params.contraction_below_deg;
   contracted_.assign(positions_.size(), 0);
   label_volume_ = constraints.label_volume;
   // A free vertex on the hull or on a face between two labels would move that surface: it
@@ -89,7 +91,7 @@ Schedule::Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const I
                       set_qualities(std::span<const int32_t>(all).subspan(r.begin(), r.size()));
                     });
   for (std::size_t t = 0; t < quality_.size(); ++t)
-    if (quality_[t] < params_.target_quality_deg) worklist_.push_back(static_cast<int32_t>(t));
+    if (quality_[t] < target_deg_) worklist_.push_back(static_cast<int32_t>(t));
 }
 
 double Schedule::quality_of_slot(int32_t t) const {
@@ -266,7 +268,7 @@ int64_t Schedule::smooth_worklist() {
   // The movable vertices of the worklist tets, worst incident quality first.
   std::vector<std::pair<double, int32_t>> ranked;
   for (const int32_t t : worklist_) {
-    if (!topology_.alive(t) || quality_[at(t)] >= params_.target_quality_deg) continue;
+    if (!topology_.alive(t) || quality_[at(t)] >= target_deg_) continue;
     for (const int32_t v : topology_.tet(t))
       if (roles_[at(v)] != VertexRole::fixed) ranked.emplace_back(quality_[at(t)], v);
   }
@@ -424,7 +426,7 @@ bool Schedule::try_relabel_flip(int32_t t, EdgeRemovalScratch& scratch) {
 int64_t Schedule::flip_worklist() {
   std::vector<std::pair<double, int32_t>> ranked;
   for (const int32_t t : worklist_)
-    if (topology_.alive(t) && quality_[at(t)] < params_.target_quality_deg) ranked.emplace_back(quality_[at(t)], t);
+    if (topology_.alive(t) && quality_[at(t)] < target_deg_) ranked.emplace_back(quality_[at(t)], t);
   std::sort(ranked.begin(), ranked.end());
   EdgeRemovalScratch scratch;
   int64_t flips = 0;
@@ -676,7 +678,7 @@ bool Schedule::try_contraction(int32_t t) {
 int64_t Schedule::contract_worklist() {
   std::vector<std::pair<double, int32_t>> ranked;
   for (const int32_t t : worklist_)
-    if (topology_.alive(t) && quality_[at(t)] < params_.contraction_below_deg)
+    if (topology_.alive(t) && quality_[at(t)] < contraction_below_deg_)
       ranked.emplace_back(quality_[at(t)], t);
   std::sort(ranked.begin(), ranked.end());
   int64_t contractions = 0;
@@ -695,9 +697,9 @@ int64_t Schedule::contract_worklist() {
 void Schedule::rebuild_worklist(const std::vector<int32_t>& touched) {
   std::vector<int32_t> next;
   for (const int32_t t : worklist_)
-    if (topology_.alive(t) && quality_[at(t)] < params_.target_quality_deg) next.push_back(t);
+    if (topology_.alive(t) && quality_[at(t)] < target_deg_) next.push_back(t);
   for (const int32_t t : touched)
-    if (topology_.alive(t) && quality_[at(t)] < params_.target_quality_deg) next.push_back(t);
+    if (topology_.alive(t) && quality_[at(t)] < target_deg_) next.push_back(t);
   sort_unique(next);
   worklist_ = std::move(next);
 }
@@ -723,7 +725,7 @@ ImproveRound Schedule::open_round() {
 }
 
 double Schedule::lowest_worklist_quality() const {
-  double lowest = params_.target_quality_deg;
+  double lowest = target_deg_;
   for (const int32_t t : worklist_) lowest = std::min(lowest, quality_[at(t)]);
   return lowest;
 }
@@ -735,7 +737,7 @@ void Schedule::close_round(ImproveRound& round) {
   stats_.history.push_back(round);
 }
 
-int Schedule::run() {
+int Schedule::improvement_rounds(double floor_deg) {
   int rounds = 0;
   double best_min = -std::numeric_limits<double>::infinity();
   int64_t best_worklist = std::numeric_limits<int64_t>::max();
@@ -744,7 +746,7 @@ int Schedule::run() {
     ImproveRound round = open_round();
     {
       const Stopwatch watch(stats_.placement_seconds);
-      round.placed = place_pending_vertices(params_.pending_floor_deg);
+      round.placed = place_pending_vertices(floor_deg);
     }
     rebuild_worklist(touched_);
     if (rounds < params_.flips_first_rounds) {
@@ -755,7 +757,8 @@ int Schedule::run() {
       flip_step(round);
     }
     close_round(round);
-    if (params_.progress) params_.progress(0.9 * (rounds + 1) / std::max(1, params_.max_rounds));
+    if (params_.progress)
+      params_.progress(progress_base_ + progress_span_ * (rounds + 1) / std::max(1, params_.max_rounds));
     if (round.placed + round.smoothing_moves + round.flips == 0) break;
     // Stop when neither the worst quality nor the worklist has improved for a while.
     const bool better = round.min_quality > best_min + params_.stall_quality_deg || round.worklist < best_worklist;
@@ -767,11 +770,16 @@ int Schedule::run() {
       break;
     }
   }
+  return rounds;
+}
+
+int Schedule::late_placement_rounds() {
   // The vertices still short of their target in a region whose volume is off go as far as
   // the last floor allows, in a few rounds of their own (placement, smoothing, flips), until
   // every region's volume is within the tolerance (checked before each round).
   const int late_rounds =
       params_.last_pending_floor_deg < params_.pending_floor_deg ? params_.last_rounds : 0;
+  int rounds = 0;
   double last_error = std::numeric_limits<double>::infinity();
   for (int last = 0; last < late_rounds; ++last) {
     double worst_error = 0.0;
@@ -793,30 +801,60 @@ int Schedule::run() {
     close_round(round);
     ++rounds;
   }
+  late_rounds_ = false;
+  return rounds;
+}
+
+int Schedule::last_resort_rounds() {
   // Last resort for the tets still below contraction_below_deg: contraction, then a round of
   // smoothing and flips (vertex insertion again) around what it changed and over the worklist.
   // The rounds stop after two in a row that neither contract an edge nor raise the worst quality.
-  late_rounds_ = false;
-  if (params_.contraction && params_.flips) {
-    double best_last = lowest_worklist_quality();
-    int idle = 0;  // rounds in a row that neither contracted nor raised the worst quality
-    for (int c = 0; c < params_.contraction_rounds; ++c) {
-      ImproveRound round = open_round();
-      {
-        const Stopwatch watch(stats_.contraction_seconds);
-        round.flips = contract_worklist();
-      }
-      const int64_t contracted = round.flips;
-      rebuild_worklist(touched_);
-      smoothing_step(round);
-      flip_step(round);  // params_.flips holds here
-      close_round(round);
-      ++rounds;
-      idle = contracted == 0 && !(round.min_quality > best_last + params_.stall_quality_deg) ? idle + 1 : 0;
-      if (idle >= 2) break;
-      best_last = std::max(best_last, round.min_quality);
+  if (!params_.contraction || !params_.flips) return 0;
+  int rounds = 0;
+  double best_last = lowest_worklist_quality();
+  int idle = 0;  // rounds in a row that neither contracted nor raised the worst quality
+  for (int c = 0; c < params_.contraction_rounds; ++c) {
+    ImproveRound round = open_round();
+    {
+      const Stopwatch watch(stats_.contraction_seconds);
+      round.flips = contract_worklist();
     }
+    const int64_t contracted = round.flips;
+    rebuild_worklist(touched_);
+    smoothing_step(round);
+    flip_step(round);  // params_.flips holds here
+    close_round(round);
+    ++rounds;
+    idle = contracted == 0 && !(round.min_quality > best_last + params_.stall_quality_deg) ? idle + 1 : 0;
+    if (idle >= 2) break;
+    best_last = std::max(best_last, round.min_quality);
   }
+  return rounds;
+}
+
+int Schedule::run() {
+  const bool polish = params_.polish_target_deg > target_deg_;
+  progress_span_ = polish ? 0.6 : 0.9;
+  int rounds = improvement_rounds(params_.pending_floor_deg);
+  rounds += late_placement_rounds();
+  rounds += last_resort_rounds();
+  if (!polish) return rounds;
+  // The polish: the same rounds and last resort again for every tet below the higher target.
+  // Placement may no longer lower a star (its floor is the star's own quality), and every
+  // other edit keeps the worst quality around it or raises it: the worst tet stays as good.
+  // What was tried and has not changed since is not tried again. Trying everything again (the
+  // stamps cleared) was no better over 24 one-region cases: homer -e 1% 27.77 -> 26.71 degrees,
+  // cow 27.07 -> 26.60, fandisk -l 14 28.27 -> 27.76, ogre 25.12 -> 26.13, 17 the same +-0.1.
+  target_deg_ = params_.polish_target_deg;
+  contraction_below_deg_ = std::max(contraction_below_deg_, target_deg_);
+  worklist_.clear();
+  for (std::size_t t = 0; t < topology_.slot_count(); ++t)
+    if (topology_.alive(static_cast<int32_t>(t)) && quality_[t] < target_deg_)
+      worklist_.push_back(static_cast<int32_t>(t));
+  progress_base_ = 0.6;
+  progress_span_ = 0.3;
+  rounds += improvement_rounds(std::numeric_limits<double>::infinity());
+  rounds += last_resort_rounds();
   return rounds;
 }
 

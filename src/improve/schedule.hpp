@@ -21,7 +21,9 @@ class Schedule {
   // The mesh's positions are modified in place; its tets are read once (write_to gives them back).
   Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const ImproveParams& params, ImproveStats& stats);
 
-  // Runs rounds until one improves nothing or max_rounds; returns the rounds run.
+  // Runs the rounds (improvement_rounds, late_placement_rounds, last_resort_rounds; then, with
+  // a polish target above the target, improvement_rounds and last_resort_rounds again at it);
+  // returns the rounds run.
   int run();
   // The tets (and labels, cell data) after the flips, and the pending flags left.
   void write_to(TetMesh& mesh) const { topology_.write_to(mesh); }
@@ -34,6 +36,12 @@ class Schedule {
   const std::vector<uint8_t>& contracted() const { return contracted_; }
 
  private:
+  // The stages of run(), each returning the rounds it ran: rounds of placement (at floor_deg),
+  // smoothing and flips until one improves nothing, a stall or max_rounds; the late placement
+  // rounds of last_pending_floor_deg; the last resort's contraction rounds.
+  int improvement_rounds(double floor_deg);
+  int late_placement_rounds();
+  int last_resort_rounds();
   // Each returns how many changes it made.
   // Places the pending vertices (those with eligible[v] != 0 when eligible is given).
   int64_t place_pending_vertices(double floor_deg, const std::vector<uint8_t>* eligible = nullptr);
@@ -114,6 +122,10 @@ class Schedule {
   std::vector<int32_t> parent_;
   std::vector<uint8_t> contracted_;
   const ImproveParams& params_;
+  // The worklist's target and the last resort's threshold: those of params_, then the polish's.
+  double target_deg_ = 0.0;
+  double contraction_below_deg_ = 0.0;
+  double progress_base_ = 0.0, progress_span_ = 0.9;  // of the progress reported by improvement_rounds
   bool late_rounds_ = false;  // in the rounds of last_pending_floor_deg
   std::vector<double> label_volume_;
   ImproveStats& stats_;

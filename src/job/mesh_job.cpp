@@ -176,6 +176,7 @@ nlohmann::json improve_json(const PipelineStats& stats) {
           {"max_dihedral_after_deg", s.max_dihedral_after_deg},
           {"min_quality_after_deg", s.min_quality_after_deg},
           {"target_quality_deg", stats.improve_target_deg},
+          {"polish_target_deg", stats.improve_polish_target_deg},
           {"below_target_before", s.worklist_before},
           {"below_target_after", s.worklist_after},
           {"tets_before", s.tets_before},
@@ -198,8 +199,12 @@ nlohmann::json improve_json(const PipelineStats& stats) {
           {"halted", s.pending},
           {"halted_placed", s.pending_placed},
           {"max_distance_left", s.max_pending_distance_after},
-          {"seconds", {{"total", s.seconds}, {"placement", s.placement_seconds}, {"smoothing", s.smoothing_seconds},
-                       {"flips", s.flip_seconds}, {"contraction", s.contraction_seconds}}}};
+          {"seconds",
+           {{"total", s.seconds},
+            {"placement", s.placement_seconds},
+            {"smoothing", s.smoothing_seconds},
+            {"flips", s.flip_seconds},
+            {"contraction", s.contraction_seconds}}}};
 }
 
 nlohmann::json region_edges_json(const std::vector<RegionEdge>& edges, const BoundaryModel& model) {

@@ -854,6 +854,7 @@ class PipelineRun {
       params.volume_tolerance = options_.multi_region_volume_tolerance;
     } else {
       params.contraction_below_deg = options_.one_region_contraction_below_deg;
+      params.polish_target_deg = options_.one_region_polish_target_deg;
     }
     const std::size_t n = result_.mesh.vertices.size();
     const ImproveResult improved = improve_mesh(result_.mesh, constraints, params);
@@ -870,6 +871,8 @@ class PipelineRun {
     drop_vertices(improved.contracted, result_);
     stats_.improved = true;
     stats_.improve_target_deg = options_.improve.target_quality_deg;
+    stats_.improve_polish_target_deg =
+        params.polish_target_deg > params.target_quality_deg ? params.polish_target_deg : 0.0;
     stats_.improve = improved.stats;
     const ImproveStats& s = improved.stats;
     int64_t removals = 0;

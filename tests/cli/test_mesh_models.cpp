@@ -110,20 +110,20 @@ INSTANTIATE_TEST_SUITE_P(AboutAMillionTets, MeshModelsFine,
 
 // spot at finest levels of all three residues mod 3 (the three Maubach shapes at the finest
 // level): 12, 13, 14 in CI; 15 to 19 (up to 3.7M tets) with `ctest -L slow`. At 13 the grid's
-// diamonds become BCC tets: 27 / 125.5 degrees there (measured 27.39 / 125.21 on spot,
-// 27.56 / 124.99 on fandisk, 27.53 / 125.00 on rocker-arm; 26.44 / 127.04, 25.81 / 128.29 and
-// 26.50 / 127.01 without the flips). At 12 and 14 the same floors since the last resort of the
-// improvement works on every tet below its target for one region (27.33 / 125.10 and
-// 27.50 / 125.00 on spot; 26.78 / 125.66 and 26.87 / 125.83 when it took those below 25 only).
+// diamonds become BCC tets (26.44 / 127.04, 25.81 / 128.29 and 26.50 / 127.01 degrees on spot,
+// fandisk and rocker-arm without the flips). The improvement's polish for one region (the
+// rounds again below 28.5) gives 27.70 / 123.73 at 12, 28.51 / 123.10 at 13 and 28.44 / 123.00
+// at 14 on spot, 28.40 / 123.00 on fandisk, 28.55 / 123.00 on rocker-arm: floors 27.5 / 124
+// (27.33 / 125.10, 27.39 / 125.21, 27.50 / 125.00, 27.56 / 124.99, 27.53 / 125.00 without it).
 class MeshLevels : public ::testing::TestWithParam<MeshCase> {};
 TEST_P(MeshLevels, MeetTheFloorsAtEveryLevel) { mesh_and_judge(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(LevelSweep, MeshLevels,
-                         ::testing::Values(MeshCase{"spot", "", 12, 27.0, 125.5},
-                                           MeshCase{"spot", "", 13, 27.0, 125.5},
-                                           MeshCase{"spot", "", 14, 27.0, 125.5},
-                                           MeshCase{"fandisk", "", 13, 27.0, 125.5},
-                                           MeshCase{"rocker-arm", "", 13, 27.0, 125.5}),
+                         ::testing::Values(MeshCase{"spot", "", 12, 27.5, 124.0},
+                                           MeshCase{"spot", "", 13, 27.5, 124.0},
+                                           MeshCase{"spot", "", 14, 27.5, 124.0},
+                                           MeshCase{"fandisk", "", 13, 27.5, 124.0},
+                                           MeshCase{"rocker-arm", "", 13, 27.5, 124.0}),
                          case_name);
 
 class MeshLevelsFine : public ::testing::TestWithParam<MeshCase> {};

@@ -1,5 +1,7 @@
 // Tests of improve_mesh: jittered Kuhn boxes (better, never inverted, hull and interfaces
 // kept, volume kept), the same bytes for any thread count, bad input, and a compressed model.
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
@@ -253,6 +255,35 @@ TEST(Improve, FlipsWorkedOutAheadGiveThePlainLoopsMesh) {
   }
 }
 
+// The polish (ImproveParams::polish_target_deg) works on the tets below a higher target after
+// the rounds at the target, with edits that never lower the worst quality around them: the
+// worst tet ends at least as good as without it, and here better on every box; at or below the
+// target it changes nothing.
+TEST(Improve, PolishRaisesTheWorstTet) {
+  for (const uint32_t seed : {5u, 9u, 21u, 33u}) {
+    const TetMesh start = kuhn_box(5, 5, 5, 0.45, seed);
+    ImproveParams plain;
+    plain.target_quality_deg = 25.0;
+    plain.contraction_below_deg = 25.0;
+    ImproveParams polished = plain;
+    polished.polish_target_deg = 40.0;
+    ImproveParams below = plain;
+    below.polish_target_deg = 20.0;
+    TetMesh a = start, b = start, c = start;
+    const ImproveResult ra = improve_mesh(a, box_constraints(a), plain);
+    const ImproveResult rb = improve_mesh(b, box_constraints(b), polished);
+    const ImproveResult rc = improve_mesh(c, box_constraints(c), below);
+    const QualitySummary q = summarize_quality(b);  // (contracted vertices are in no tet)
+    EXPECT_EQ(q.n_inverted + q.n_zero_volume + q.n_nonpositive, 0);
+    EXPECT_EQ(rb.stats.invalid_after, 0);
+    // Worst q 25.03 -> 27.43, 25.18 -> 28.33, 25.01 -> 31.16, 25.08 -> 29.73 degrees.
+    EXPECT_GT(rb.stats.min_quality_after_deg, ra.stats.min_quality_after_deg + 2.0) << "seed " << seed;
+    EXPECT_GT(rb.stats.rounds, ra.stats.rounds);
+    EXPECT_EQ(c.vertices, a.vertices);
+    EXPECT_EQ(c.tets, a.tets);
+  }
+}
+
 TEST(Improve, RejectsBadInput) {
   TetMesh mesh = kuhn_box(2, 2, 2, 0.1, 1);
   ImproveConstraints wrong_size;
@@ -264,6 +295,9 @@ TEST(Improve, RejectsBadInput) {
   ImproveParams bad;
   bad.max_ring = 2;
   EXPECT_THROW(improve_mesh(mesh, {}, bad), InvalidInput);
+  ImproveParams bad_polish;
+  bad_polish.polish_target_deg = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(improve_mesh(mesh, {}, bad_polish), InvalidInput);
   ImproveParams negative_chunk;
   negative_chunk.flip_chunk = -1;
   EXPECT_THROW(improve_mesh(mesh, {}, negative_chunk), InvalidInput);
