@@ -150,6 +150,8 @@ MeshJobOptions job_options(const py::dict& options) {
       job.allow_self_intersections = value.cast<bool>();
     } else if (key == "finish") {
       job.finish = value.cast<bool>();
+    } else if (key == "polish") {
+      job.polish = value.cast<bool>();
     } else if (key == "measure_fidelity") {
       job.measure_fidelity = value.cast<bool>();
     } else {

@@ -33,6 +33,7 @@ struct MeshCommandOptions {
   bool allow_open = false;
   bool allow_self_intersections = false;
   bool finish = true;
+  bool polish = true;
   bool quiet = false;
   ProgressDisplay* progress = nullptr;  // stderr is a terminal and not --quiet: the display
 };

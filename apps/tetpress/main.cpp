@@ -77,6 +77,10 @@ int main(int argc, char** argv) {
   app.add_flag("--allow-self-intersections", mesh.allow_self_intersections,
                "Mesh a boundary that intersects itself (inside/outside then come from winding numbers)");
   app.add_flag("!--no-finish", mesh.finish, "Skip the quality-improving finishing stage");
+  app.add_flag(
+      "!--no-polish", mesh.polish,
+      "One region: skip the finishing stage's polish (its rounds again on the tets below 28.5 degrees, "
+      "which takes the max dihedral from about 125 to 123; about 8% of the run)");
   app.get_option("--max-level")->excludes(app.get_option("--edge-length"));
 
   tetpress::app::InfoOptions info;

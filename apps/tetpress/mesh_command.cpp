@@ -218,6 +218,7 @@ int run_mesh(const MeshCommandOptions& options) {
   job_options.allow_open = options.allow_open;
   job_options.allow_self_intersections = options.allow_self_intersections;
   job_options.finish = options.finish;
+  job_options.polish = options.polish;
   // Measured for the report and the summary; a quiet run without a report shows neither.
   job_options.measure_fidelity = !options.report.empty() || !options.quiet || !options.picture.empty();
   const std::optional<PictureOptions> picture =

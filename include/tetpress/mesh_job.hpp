@@ -31,6 +31,7 @@ struct MeshJobOptions {
   bool allow_open = false;
   bool allow_self_intersections = false;
   bool finish = true;
+  bool polish = true;            // one region: the improvement's polish (--no-polish turns it off)
   bool measure_fidelity = true;  // the boundary's distance to the input (for the report)
 };
 

@@ -310,6 +310,7 @@ MeshJob::MeshJob(BoundaryModel model, MeshJobOptions options) : model_(std::move
   mesh_options_.coarse_cell = options_.coarse_cell;
   mesh_options_.feature_levels = options_.feature_levels;
   mesh_options_.finish = options_.finish;
+  if (!options_.polish) mesh_options_.one_region_polish_target_deg = 0.0;
   mesh_options_.stop_after = stop_after;
   // A model that does not bound a solid by itself: the solid its winding numbers give.
   mesh_options_.winding_solid = !check_.closed() || crossings.total() > 0;

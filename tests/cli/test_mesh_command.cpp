@@ -196,6 +196,32 @@ TEST(MeshCommand, RegionOffInVolumeIsNamedInAWarning) {
   EXPECT_EQ(result.err.find("outer got no tet"), std::string::npos) << result.err;
 }
 
+// One region: the improvement's polish by default (the rounds again below 28.5 degrees, so a
+// max dihedral near 123), without it with --no-polish (spot -l 11: 28.54 / 122.98 and
+// 27.50 / 124.99 degrees).
+TEST(MeshCommand, NoPolishSkipsTheImprovementsPolish) {
+  const ScratchDir dir("polish");
+  const std::string spot = data_dir + "/single/spot.obj";
+  nlohmann::json reports[2];
+  for (const bool polish : {true, false}) {
+    std::vector<std::string> args{spot, "-o",       dir.file("m.msh").string(), "-l", "11",
+                                  "-q", "--report", dir.file("r.json").string()};
+    if (!polish) args.push_back("--no-polish");
+    const ProcessResult run = run_tetpress(args);
+    ASSERT_EQ(run.exit_status, 0) << run.err;
+    reports[polish ? 0 : 1] = nlohmann::json::parse(slurp(dir.file("r.json")));
+  }
+  const nlohmann::json& polished = reports[0];
+  const nlohmann::json& plain = reports[1];
+  EXPECT_EQ(polished["improve"]["polish_target_deg"], 28.5);
+  EXPECT_EQ(plain["improve"]["polish_target_deg"], 0.0);
+  EXPECT_GT(polished["improve"]["rounds"].get<int>(), plain["improve"]["rounds"].get<int>());
+  EXPECT_LT(polished["quality"]["max_dihedral_deg"].get<double>(), 123.5);
+  EXPECT_GT(plain["quality"]["max_dihedral_deg"].get<double>(), 124.5);
+  EXPECT_GE(polished["quality"]["min_dihedral_deg"].get<double>(),
+            plain["quality"]["min_dihedral_deg"].get<double>());
+}
+
 TEST(MeshCommand, BadInputLeavesNoOutputFile) {
   const ScratchDir dir("bad");
   const auto input = dir.write("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");

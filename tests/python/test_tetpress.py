@@ -107,6 +107,9 @@ def test_keywords_of_the_cli():
     assert loose.report["fidelity"]["within_tolerance"] is not None
     grid = tetpress.mesh_file(SPOT, max_level=8, stop_after="grid")
     assert set(grid.region_names.values()) == {"inside", "crossing", "outside"}
+    plain = tetpress.mesh_file(SPOT, max_level=10, polish=False)
+    assert plain.report["improve"]["polish_target_deg"] == 0
+    assert tetpress.mesh_file(SPOT, max_level=10).report["improve"]["polish_target_deg"] == 28.5
     with pytest.raises(TypeError, match="unknown option 'no_such_option'"):
         tetpress.mesh_file(SPOT, no_such_option=1)
 
