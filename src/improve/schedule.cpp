@@ -843,12 +843,13 @@ int Schedule::run() {
   // Placement may no longer lower a star (its floor is the star's own quality), and every
   // other edit keeps the worst quality around it or raises it: the worst tet stays as good.
   // What was tried and has not changed since is not tried again. Trying everything again (the
-  // stamps cleared) was no better over 24 one-region cases: homer -e 1% 27.77 -> 26.71 degrees,
-  // cow 27.07 -> 26.60, fandisk -l 14 28.27 -> 27.76, ogre 25.12 -> 26.13, 17 the same +-0.1.
+  // stamps cleared) was no better over 24 one-region cases: 18 within 0.1 degree, 5 lower (homer
+  // -e 1% 27.77 -> 26.71, cow 27.07 -> 26.60, fandisk -l 14 28.27 -> 27.76, cheburashka -e 0.5%
+  // 28.28 -> 28.07, tangent spheres 28.45 -> 28.31), ogre higher (25.12 -> 26.13).
   target_deg_ = params_.polish_target_deg;
   contraction_below_deg_ = std::max(contraction_below_deg_, target_deg_);
   worklist_.clear();
-  for (std::size_t t = 0; t < topology_.slot_count(); ++t)
+  for (std::size_t t = 0; t < std::min(topology_.slot_count(), quality_.size()); ++t)
     if (topology_.alive(static_cast<int32_t>(t)) && quality_[t] < target_deg_)
       worklist_.push_back(static_cast<int32_t>(t));
   progress_base_ = 0.6;
