@@ -176,6 +176,7 @@ struct ImproveStats {
   int64_t worklist_after = 0;
   int64_t invalid_after = 0;  // tets that are not positive by the exact predicate (0 unless the input had some)
   int rounds = 0;
+  double polish_target_deg = 0.0;     // the polish's target where it ran (above the target), else 0
   std::vector<ImproveRound> history;  // one per round
   // Flips: edge removals by ring size (index n = tets around the edge; [3] = 3-2, [4] = 4-4)
   // and 2-3 face flips.

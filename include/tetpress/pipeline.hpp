@@ -147,7 +147,6 @@ struct PipelineStats {
   // Improvement (when run).
   bool improved = false;
   double improve_target_deg = 0.0;  // the quality target it worked toward
-  double improve_polish_target_deg = 0.0;  // and its polish's (0: none)
   ImproveStats improve;
   // Several regions: the labelling of the d-mesh, and how the targets were found.
   bool multi_region = false;

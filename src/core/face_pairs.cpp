@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <climits>
+#include <cstdint>
 #include <utility>
 
 namespace tetpress {

@@ -90,8 +90,14 @@ Schedule::Schedule(TetMesh& mesh, const ImproveConstraints& constraints, const I
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       set_qualities(std::span<const int32_t>(all).subspan(r.begin(), r.size()));
                     });
-  for (std::size_t t = 0; t < quality_.size(); ++t)
-    if (quality_[t] < target_deg_) worklist_.push_back(static_cast<int32_t>(t));
+  worklist_below_target();
+}
+
+void Schedule::worklist_below_target() {
+  worklist_.clear();
+  for (std::size_t t = 0; t < std::min(topology_.slot_count(), quality_.size()); ++t)
+    if (topology_.alive(static_cast<int32_t>(t)) && quality_[t] < target_deg_)
+      worklist_.push_back(static_cast<int32_t>(t));
 }
 
 double Schedule::quality_of_slot(int32_t t) const {
@@ -737,7 +743,7 @@ void Schedule::close_round(ImproveRound& round) {
   stats_.history.push_back(round);
 }
 
-int Schedule::improvement_rounds(double floor_deg) {
+int Schedule::improvement_rounds(double floor_deg, double progress_from, double progress_span) {
   int rounds = 0;
   double best_min = -std::numeric_limits<double>::infinity();
   int64_t best_worklist = std::numeric_limits<int64_t>::max();
@@ -758,7 +764,7 @@ int Schedule::improvement_rounds(double floor_deg) {
     }
     close_round(round);
     if (params_.progress)
-      params_.progress(progress_base_ + progress_span_ * (rounds + 1) / std::max(1, params_.max_rounds));
+      params_.progress(progress_from + progress_span * (rounds + 1) / std::max(1, params_.max_rounds));
     if (round.placed + round.smoothing_moves + round.flips == 0) break;
     // Stop when neither the worst quality nor the worklist has improved for a while.
     const bool better = round.min_quality > best_min + params_.stall_quality_deg || round.worklist < best_worklist;
@@ -834,8 +840,7 @@ int Schedule::last_resort_rounds() {
 
 int Schedule::run() {
   const bool polish = params_.polish_target_deg > target_deg_;
-  progress_span_ = polish ? 0.6 : 0.9;
-  int rounds = improvement_rounds(params_.pending_floor_deg);
+  int rounds = improvement_rounds(params_.pending_floor_deg, 0.0, polish ? 0.6 : 0.9);
   rounds += late_placement_rounds();
   rounds += last_resort_rounds();
   if (!polish) return rounds;
@@ -848,13 +853,9 @@ int Schedule::run() {
   // 28.28 -> 28.07, tangent spheres 28.45 -> 28.31), ogre higher (25.12 -> 26.13).
   target_deg_ = params_.polish_target_deg;
   contraction_below_deg_ = std::max(contraction_below_deg_, target_deg_);
-  worklist_.clear();
-  for (std::size_t t = 0; t < std::min(topology_.slot_count(), quality_.size()); ++t)
-    if (topology_.alive(static_cast<int32_t>(t)) && quality_[t] < target_deg_)
-      worklist_.push_back(static_cast<int32_t>(t));
-  progress_base_ = 0.6;
-  progress_span_ = 0.3;
-  rounds += improvement_rounds(std::numeric_limits<double>::infinity());
+  stats_.polish_target_deg = target_deg_;
+  worklist_below_target();
+  rounds += improvement_rounds(std::numeric_limits<double>::infinity(), 0.6, 0.3);
   rounds += last_resort_rounds();
   return rounds;
 }

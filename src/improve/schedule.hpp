@@ -37,9 +37,10 @@ class Schedule {
 
  private:
   // The stages of run(), each returning the rounds it ran: rounds of placement (at floor_deg),
-  // smoothing and flips until one improves nothing, a stall or max_rounds; the late placement
-  // rounds of last_pending_floor_deg; the last resort's contraction rounds.
-  int improvement_rounds(double floor_deg);
+  // smoothing and flips until one improves nothing, a stall or max_rounds (reporting progress
+  // from progress_from over progress_span); the late placement rounds of last_pending_floor_deg;
+  // the last resort's contraction rounds.
+  int improvement_rounds(double floor_deg, double progress_from, double progress_span);
   int late_placement_rounds();
   int last_resort_rounds();
   // Each returns how many changes it made.
@@ -111,6 +112,7 @@ class Schedule {
   std::vector<std::vector<int32_t>> colour(const std::vector<int32_t>& vertices,
                                            std::vector<std::vector<int32_t>>& stars) const;
   void rebuild_worklist(const std::vector<int32_t>& touched);
+  void worklist_below_target();  // every live slot below target_deg_, ascending
 
   TetTopology topology_;
   std::vector<Vec3>& positions_;
@@ -125,7 +127,6 @@ class Schedule {
   // The worklist's target and the last resort's threshold: those of params_, then the polish's.
   double target_deg_ = 0.0;
   double contraction_below_deg_ = 0.0;
-  double progress_base_ = 0.0, progress_span_ = 0.9;  // of the progress reported by improvement_rounds
   bool late_rounds_ = false;  // in the rounds of last_pending_floor_deg
   std::vector<double> label_volume_;
   ImproveStats& stats_;

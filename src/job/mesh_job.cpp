@@ -176,7 +176,7 @@ nlohmann::json improve_json(const PipelineStats& stats) {
           {"max_dihedral_after_deg", s.max_dihedral_after_deg},
           {"min_quality_after_deg", s.min_quality_after_deg},
           {"target_quality_deg", stats.improve_target_deg},
-          {"polish_target_deg", stats.improve_polish_target_deg},
+          {"polish_target_deg", s.polish_target_deg},
           {"below_target_before", s.worklist_before},
           {"below_target_after", s.worklist_after},
           {"tets_before", s.tets_before},

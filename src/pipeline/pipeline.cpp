@@ -871,8 +871,6 @@ class PipelineRun {
     drop_vertices(improved.contracted, result_);
     stats_.improved = true;
     stats_.improve_target_deg = options_.improve.target_quality_deg;
-    stats_.improve_polish_target_deg =
-        params.polish_target_deg > params.target_quality_deg ? params.polish_target_deg : 0.0;
     stats_.improve = improved.stats;
     const ImproveStats& s = improved.stats;
     int64_t removals = 0;
