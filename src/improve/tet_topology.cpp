@@ -3,6 +3,8 @@
 #include "improve/tet_topology.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -70,10 +72,39 @@ TetTopology::TetTopology(const TetMesh& mesh) {
   });
 }
 
+namespace {
+
+// The tets a star has reached: an open-addressing set of 256 slots on the stack (a star
+// rarely holds over 100 tets), and a linear search of the list once it holds half as many.
+class SeenTets {
+ public:
+  explicit SeenTets(const std::vector<int32_t>& list) : list_(list) { slots_.fill(kNoTet); }
+  // Adds t; false when it was there already.
+  bool insert(int32_t t) {
+    if (list_.size() >= kSlots / 2) return std::find(list_.begin(), list_.end(), t) == list_.end();
+    std::size_t slot = (static_cast<uint32_t>(t) * 2654435761u) >> 24;
+    while (slots_[slot] != kNoTet) {
+      if (slots_[slot] == t) return false;
+      slot = (slot + 1) % kSlots;
+    }
+    slots_[slot] = t;
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t kSlots = 256;
+  const std::vector<int32_t>& list_;
+  std::array<int32_t, kSlots> slots_;
+};
+
+}  // namespace
+
 void TetTopology::star(int32_t v, std::vector<int32_t>& out) const {
   out.clear();
   const int32_t start = tet_of(v);
   if (start == kNoTet) return;
+  SeenTets seen(out);
+  seen.insert(start);
   out.push_back(start);
   for (std::size_t head = 0; head < out.size(); ++head) {
     const int32_t t = out[head];
@@ -81,7 +112,7 @@ void TetTopology::star(int32_t v, std::vector<int32_t>& out) const {
     for (int i = 0; i < 4; ++i) {
       if (tv[static_cast<std::size_t>(i)] == v) continue;  // the face opposite v does not contain it
       const int32_t n = neighbour(t, i);
-      if (n == kNoTet || std::find(out.begin(), out.end(), n) != out.end()) continue;
+      if (n == kNoTet || !seen.insert(n)) continue;
       out.push_back(n);
     }
   }
@@ -162,11 +193,6 @@ void TetTopology::ring(int32_t a, int32_t b, int32_t t, EdgeRing& out) const {
   out.tets.insert(out.tets.begin(), back_tets.rbegin(), back_tets.rend());
   out.apexes.insert(out.apexes.begin(), back_apexes.rbegin(), back_apexes.rend());
   if (out.kind == RingKind::closed) out.kind = RingKind::open;
-}
-
-bool TetTopology::interior_face(int32_t t, int i) const {
-  const int32_t n = neighbour(t, i);
-  return n != kNoTet && label(n) == label(t);
 }
 
 int32_t TetTopology::add_vertex() {

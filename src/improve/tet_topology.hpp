@@ -61,7 +61,10 @@ class TetTopology {
   void ring(int32_t a, int32_t b, int32_t t, EdgeRing& out) const;
   // Whether the face of t opposite corner i separates two tets of one label (not hull, not
   // interface).
-  bool interior_face(int32_t t, int i) const;
+  bool interior_face(int32_t t, int i) const {
+    const int32_t n = neighbour(t, i);
+    return n != kNoTet && label(n) == label(t);
+  }
 
   // Replaces the live tets `removed` by `added` (positive tets that fill the same cavity: the
   // faces on the cavity's boundary are exactly the unmatched faces of `added`, except that

@@ -47,6 +47,30 @@ TEST(TetTopology, StarHasEveryIncidentTetOnce) {
   }
 }
 
+// Stars past the 128 tets where the star's seen-set turns to a linear search (a ring of n tets
+// around the edge (0, 1): vertex 0's star is every tet), each tet once, in breadth-first order
+// from tet_of (both ways around the ring, so consecutive tets are neighbours of earlier ones).
+TEST(TetTopology, LargeStarsHaveEveryTetOnce) {
+  for (const int n : {3, 127, 128, 129, 130, 300}) {
+    const TetMesh mesh = edge_star(regular_ring(n, 1.0));
+    const TetTopology topology(mesh);
+    std::vector<int32_t> star;
+    topology.star(0, star);
+    ASSERT_EQ(star.size(), static_cast<std::size_t>(n)) << n;
+    EXPECT_EQ(star.front(), topology.tet_of(0));
+    std::vector<int32_t> sorted = star;
+    std::sort(sorted.begin(), sorted.end());
+    for (int t = 0; t < n; ++t) EXPECT_EQ(sorted[static_cast<std::size_t>(t)], t) << n;
+    for (std::size_t i = 1; i < star.size(); ++i) {
+      bool next_to_earlier = false;
+      for (std::size_t j = 0; j < i; ++j)
+        for (int k = 0; k < 4; ++k)
+          next_to_earlier = next_to_earlier || topology.neighbour(star[j], k) == star[i];
+      EXPECT_TRUE(next_to_earlier) << n << " " << i;
+    }
+  }
+}
+
 TEST(TetTopology, ClosedRingInOrder) {
   TetMesh mesh = edge_star(regular_ring(5, 1.0));
   const TetTopology topology(mesh);
