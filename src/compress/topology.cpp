@@ -31,17 +31,24 @@ Csr vertex_tet_csr(std::size_t n, const std::vector<Tet>& tets) {
   return csr;
 }
 
-// Neighbours j > i of vertex i, sorted, unique.
+// Neighbours j > i of vertex i, sorted, unique: each new one found by a linear search of the
+// few kept so far (a vertex has about 7 upper neighbours, met about 40 times in its tets), then
+// an insertion sort.
 void upper_neighbours(std::size_t i, const Csr& vt, const std::vector<Tet>& tets, std::vector<int32_t>& out) {
   out.clear();
   for (int64_t s = vt.begin(i); s < vt.end(i); ++s) {
     const Tet& t = tets[static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)] / 4)];
     for (int32_t v : t) {
-      if (static_cast<std::size_t>(v) > i) out.push_back(v);
+      if (static_cast<std::size_t>(v) > i && std::find(out.begin(), out.end(), v) == out.end())
+        out.push_back(v);
     }
   }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
+  for (std::size_t k = 1; k < out.size(); ++k) {
+    const int32_t v = out[k];
+    std::size_t j = k;
+    for (; j > 0 && out[j - 1] > v; --j) out[j] = out[j - 1];
+    out[j] = v;
+  }
 }
 
 bool tet_has(const Tet& t, int32_t v) {
@@ -56,24 +63,30 @@ MeshTopology build_topology(std::size_t n, const std::vector<Tet>& tets, const s
   topo.vertex_tets = vertex_tet_csr(n, tets);
   const Csr& vt = topo.vertex_tets;
 
-  // Edges: per vertex its upper neighbours (count, then fill), numbered by (a, b).
+  // Edges: per vertex its upper neighbours, numbered by (a, b). Blocks of kGrain vertices
+  // keep their lists until the counts are summed.
   std::vector<int64_t> edge_start(n + 1, 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& r) {
+  const std::size_t blocks = (n + kGrain - 1) / kGrain;
+  std::vector<std::vector<int32_t>> block_neighbours(blocks);
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
     std::vector<int32_t> nb;
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+    std::vector<int32_t>& all = block_neighbours[b];
+    for (std::size_t i = b * kGrain; i < std::min(n, (b + 1) * kGrain); ++i) {
       upper_neighbours(i, vt, tets, nb);
       edge_start[i + 1] = static_cast<int64_t>(nb.size());
+      all.insert(all.end(), nb.begin(), nb.end());
     }
   });
   for (std::size_t i = 0; i < n; ++i) edge_start[i + 1] += edge_start[i];
   topo.edges.resize(static_cast<std::size_t>(edge_start[n]));
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& r) {
-    std::vector<int32_t> nb;
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      upper_neighbours(i, vt, tets, nb);
-      auto e = static_cast<std::size_t>(edge_start[i]);
-      for (int32_t j : nb) topo.edges[e++] = {static_cast<int32_t>(i), j};
-    }
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
+    const std::vector<int32_t>& all = block_neighbours[b];
+    std::size_t next = 0;
+    for (std::size_t i = b * kGrain; i < std::min(n, (b + 1) * kGrain); ++i)
+      for (auto e = static_cast<std::size_t>(edge_start[i]); e < static_cast<std::size_t>(edge_start[i + 1]);
+           ++e)
+        topo.edges[e] = {static_cast<int32_t>(i), all[next++]};
+    std::vector<int32_t>().swap(block_neighbours[b]);
   });
 
   // vertex -> edges, by increasing edge index.
@@ -110,12 +123,16 @@ MeshTopology build_topology(std::size_t n, const std::vector<Tet>& tets, const s
           const auto c = static_cast<std::size_t>(f[static_cast<std::size_t>(m)]);
           if (vt.end(c) - vt.begin(c) < vt.end(a) - vt.begin(a)) a = c;
         }
+        // The star's tets all hold a: look for the face's other two corners.
+        int32_t b = f[0], c = f[1];
+        if (static_cast<std::size_t>(b) == a) b = f[2];
+        if (static_cast<std::size_t>(c) == a) c = f[2];
         int32_t across = 0;
         for (int64_t s = vt.begin(a); s < vt.end(a) && across == 0; ++s) {
           const auto t2 = static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)] / 4);
           if (t2 == t) continue;
           const Tet& other = tets[t2];
-          if (tet_has(other, f[0]) && tet_has(other, f[1]) && tet_has(other, f[2])) across = label_of(t2);
+          if (tet_has(other, b) && tet_has(other, c)) across = label_of(t2);
         }
         const int32_t mine = label_of(t);
         other_label[t * 4 + static_cast<std::size_t>(k)] = (across == 0 || across < mine) ? across : -1;
