@@ -199,7 +199,8 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
 
   // Neighbours, the shortest incident edge, and the surface-edge midpoint gaps. A surface
   // neighbour shares a hull or interface face with v (the edge lies on the surface); for a
-  // curve vertex only those on a curve or fixed count (the edges along the curve).
+  // curve vertex only those on a curve or fixed count (the edges along the curve). Only a
+  // vertex on its target asks (guarded), so the others skip the faces' neighbours.
   s.neighbours.clear();
   s.surface.clear();
   for (const int32_t t : star) {
@@ -208,7 +209,7 @@ SmoothingOutcome smooth_vertex(const SmoothingWorld& w, const SmoothingVertex& s
       const int32_t u = tet[static_cast<std::size_t>(i)];
       if (u == v) continue;
       s.neighbours.push_back(u);
-      if (w.topology.interior_face(t, i)) continue;  // the face opposite u: v and two others
+      if (!on_target || w.topology.interior_face(t, i)) continue;  // the face opposite u: v and two others
       for (int k = 0; k < 4; ++k)
         if (k != i && tet[static_cast<std::size_t>(k)] != v) s.surface.push_back(tet[static_cast<std::size_t>(k)]);
     }
