@@ -32,8 +32,8 @@ Csr vertex_tet_csr(std::size_t n, const std::vector<Tet>& tets) {
 }
 
 // Neighbours j > i of vertex i, sorted, unique: each new one found by a linear search of the
-// few kept so far (a vertex has about 7 upper neighbours, met about 40 times in its tets), then
-// an insertion sort.
+// few kept so far (a vertex has a handful of upper neighbours, each met in several of its tets),
+// then an insertion sort.
 void upper_neighbours(std::size_t i, const Csr& vt, const std::vector<Tet>& tets, std::vector<int32_t>& out) {
   out.clear();
   for (int64_t s = vt.begin(i); s < vt.end(i); ++s) {
