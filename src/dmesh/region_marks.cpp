@@ -5,22 +5,15 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cstdint>
 #include <iterator>
 #include <string>
 
 #include "dmesh/regions_internal.hpp"
 #include "tetpress/errors.hpp"
+#include "tetpress/face_pairs.hpp"
 
 namespace tetpress::dmesh_detail {
-namespace {
-
-struct LabelledFace {
-  Face face;
-  int32_t label;
-  friend auto operator<=>(const LabelledFace&, const LabelledFace&) = default;
-};
-
-}  // namespace
 
 Marks evaluate_marks(const WorkMesh& mesh, const std::vector<uint8_t>& dmesh_marked) {
   const std::size_t nv = mesh.positions.size();
@@ -30,32 +23,40 @@ Marks evaluate_marks(const WorkMesh& mesh, const std::vector<uint8_t>& dmesh_mar
   for (std::size_t v = 0; v < nv; ++v)
     if (v < dmesh_marked.size() && dmesh_marked[v] != 0) out.labels[v] = 1;  // bit 0
 
-  // Every face with its tet's label, sorted: a face seen once is on the hull, a face seen
-  // twice with two labels is on a delimiting surface.
-  const std::vector<LabelledFace> faces = collect_sorted<LabelledFace>(nt, [&](std::size_t t, std::vector<LabelledFace>& f) {
-    const Tet& tet = mesh.tets[t];
-    for (const auto& k : kTetFaces)
-      f.push_back({dmesh_detail::sorted_face(tet[k[0]], tet[k[1]], tet[k[2]]), mesh.region[t]});
-  });
-  std::vector<uint64_t> surface_edges;
-  for (std::size_t i = 0; i < faces.size();) {
-    std::size_t j = i + 1;
-    while (j < faces.size() && faces[j].face == faces[i].face) ++j;
-    if (j - i > 2)
-      throw InvalidInput("dmesh: a face is shared by " + std::to_string(j - i) + " tets (non-conforming mesh)");
-    const Face& f = faces[i].face;
-    const bool hull = j - i == 1;
-    if (hull || faces[i].label != faces[i + 1].label) {
-      if (hull)
-        for (const int32_t v : f) out.labels[static_cast<std::size_t>(v)] |= 1;
-      surface_edges.push_back(edge_key(f[0], f[1]));
-      surface_edges.push_back(edge_key(f[0], f[2]));
-      surface_edges.push_back(edge_key(f[1], f[2]));
-    }
-    i = j;
+  // The faces glued to each face (face_pairs): a face of one tet is on the hull, a face
+  // between two labels on a delimiting surface (its edges taken from the lower of its two slots).
+  const FacePairs pairs = face_pairs(mesh.tets, nv);
+  if (pairs.overfull_slot >= 0) {
+    const auto slot = static_cast<std::size_t>(pairs.overfull_slot);
+    int32_t lowest = INT32_MAX;  // the face's smallest vertex
+    for (std::size_t j = 0; j < 4; ++j)
+      if (j != slot % 4) lowest = std::min(lowest, mesh.tets[slot / 4][j]);
+    throw InvalidInput("dmesh: a face at vertex " + std::to_string(lowest) +
+                       " is shared by more than two tets (non-conforming mesh)");
   }
-  std::sort(surface_edges.begin(), surface_edges.end());
+  const auto on_surface = [&](std::size_t slot) {
+    const int32_t partner = pairs.partner[slot];
+    return partner < 0 || (static_cast<std::size_t>(partner) > slot &&
+                           mesh.region[slot / 4] != mesh.region[static_cast<std::size_t>(partner) / 4]);
+  };
+  std::vector<uint64_t> surface_edges =
+      collect_sorted<uint64_t>(nt, [&](std::size_t t, std::vector<uint64_t>& e) {
+        const Tet& tet = mesh.tets[t];
+        for (std::size_t k = 0; k < 4; ++k) {
+          if (!on_surface(4 * t + k)) continue;
+          const Face f =
+              dmesh_detail::sorted_face(tet[kTetFaces[k][0]], tet[kTetFaces[k][1]], tet[kTetFaces[k][2]]);
+          e.push_back(edge_key(f[0], f[1]));
+          e.push_back(edge_key(f[0], f[2]));
+          e.push_back(edge_key(f[1], f[2]));
+        }
+      });
   surface_edges.erase(std::unique(surface_edges.begin(), surface_edges.end()), surface_edges.end());
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::size_t k = 0; k < 4; ++k)
+      if (pairs.partner[4 * t + k] < 0)
+        for (std::size_t j = 0; j < 4; ++j)
+          if (j != k) out.labels[static_cast<std::size_t>(mesh.tets[t][j])] |= 1;
 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t t = r.begin(); t != r.end(); ++t) {

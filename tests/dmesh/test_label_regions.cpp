@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "dmesh/dmesh_support.hpp"
+#include "dmesh/regions_internal.hpp"
 #include "tetpress/bmt.hpp"
 #include "tetpress/dmesh.hpp"
 #include "tetpress/errors.hpp"
@@ -261,6 +262,37 @@ TEST(LabelRegions, RejectsBadInput) {
     DMesh d = base;
     d.marked.pop_back();
     EXPECT_THROW(label_regions(d, two_cubes_sample, two_cubes_boundary_distance), InvalidInput);
+  }
+}
+
+// evaluate_marks by hand: four tets of label 1 around the edge (0, 1) from z = -1 to z = 1,
+// both ends marked by the d-mesh. Every vertex is on the hull (bit 0) and in label 1, so all
+// are marked; the only edge on no hull face is (0, 1). Labelling one tet 2 puts (0, 1) on the
+// interfaces; a fifth tet on a face already shared is refused.
+TEST(LabelRegions, MarksByHandOnARingOfTets) {
+  dmesh_detail::WorkMesh mesh;
+  mesh.positions = {{0, 0, -1}, {0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}};
+  for (int32_t k = 0; k < 4; ++k) mesh.tets.push_back({0, 1, 2 + k, 2 + (k + 1) % 4});
+  mesh.region.assign(4, 1);
+  const std::vector<uint8_t> dmesh_marked{1, 1, 0, 0, 0, 0};
+  const dmesh_detail::Marks marks = dmesh_detail::evaluate_marks(mesh, dmesh_marked);
+  EXPECT_EQ(marks.labels, std::vector<uint64_t>(6, 0b11));
+  EXPECT_EQ(marks.marked, std::vector<uint8_t>(6, 1));
+  EXPECT_EQ(marks.internal_marked_edges, std::vector<uint64_t>{edge_key(0, 1)});
+
+  mesh.region[2] = 2;  // tet (0, 1, 4, 5)
+  const dmesh_detail::Marks two = dmesh_detail::evaluate_marks(mesh, dmesh_marked);
+  EXPECT_EQ(two.labels, (std::vector<uint64_t>{0b111, 0b111, 0b11, 0b11, 0b111, 0b111}));
+  EXPECT_TRUE(two.internal_marked_edges.empty());
+
+  mesh.positions.push_back({0.2, 0.2, 0.0});
+  mesh.tets.push_back({0, 1, 2, 6});  // shares the face (0, 1, 2) with two tets already
+  mesh.region.push_back(1);
+  try {
+    dmesh_detail::evaluate_marks(mesh, dmesh_marked);
+    ADD_FAILURE() << "a face of three tets was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("shared by more than two tets"), std::string::npos) << e.what();
   }
 }
 
