@@ -54,6 +54,15 @@ inline Face sorted_face(int32_t a, int32_t b, int32_t c) {
 constexpr std::array<std::array<int, 3>, 4> kTetFaces = {{{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}}};
 using tetpress::kTetEdges;
 
+// The smallest vertex of the face of `tet` opposite its corner `opposite` (what the messages
+// about a face shared by more than two tets name).
+inline int32_t smallest_face_vertex(const Tet& tet, std::size_t opposite) {
+  int32_t lowest = INT32_MAX;
+  for (std::size_t j = 0; j < 4; ++j)
+    if (j != opposite) lowest = std::min(lowest, tet[j]);
+  return lowest;
+}
+
 // slot = max(slot, value), safe against other threads doing the same (a maximum does not
 // depend on their order).
 inline void atomic_max(double& slot, double value) {

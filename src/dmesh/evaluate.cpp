@@ -60,10 +60,9 @@ std::vector<uint8_t> grid_boundary_vertices(const std::vector<Tet>& tets, std::s
   const FacePairs pairs = face_pairs(tets, vertex_count);
   if (pairs.overfull_slot >= 0) {
     const auto slot = static_cast<std::size_t>(pairs.overfull_slot);
-    int32_t lowest = INT32_MAX;  // the face's smallest vertex
-    for (std::size_t j = 0; j < 4; ++j)
-      if (j != slot % 4) lowest = std::min(lowest, tets[slot / 4][j]);
-    throw InvalidInput("grid: a face at vertex " + std::to_string(lowest) + " is shared by more than two tets");
+    throw InvalidInput("grid: a face at vertex " +
+                       std::to_string(smallest_face_vertex(tets[slot / 4], slot % 4)) +
+                       " is shared by more than two tets");
   }
   return unshared_face_vertices(tets, vertex_count, pairs);
 }

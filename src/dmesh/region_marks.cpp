@@ -28,10 +28,8 @@ Marks evaluate_marks(const WorkMesh& mesh, const std::vector<uint8_t>& dmesh_mar
   const FacePairs pairs = face_pairs(mesh.tets, nv);
   if (pairs.overfull_slot >= 0) {
     const auto slot = static_cast<std::size_t>(pairs.overfull_slot);
-    int32_t lowest = INT32_MAX;  // the face's smallest vertex
-    for (std::size_t j = 0; j < 4; ++j)
-      if (j != slot % 4) lowest = std::min(lowest, mesh.tets[slot / 4][j]);
-    throw InvalidInput("dmesh: a face at vertex " + std::to_string(lowest) +
+    throw InvalidInput("dmesh: a face at vertex " +
+                       std::to_string(smallest_face_vertex(mesh.tets[slot / 4], slot % 4)) +
                        " is shared by more than two tets (non-conforming mesh)");
   }
   const auto on_surface = [&](std::size_t slot) {
