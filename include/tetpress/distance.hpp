@@ -154,6 +154,10 @@ class BoundaryDistance {
   // True when some triangle t with values.per_triangle[t] < below lies within `radius` of p
   // (closed, as any_within); `values` from this object's minima().
   bool any_within_below(const Vec3& p, double radius, const TriangleMinima& values, double below) const;
+  // Appends to `out` every triangle (of the unordered region pair {a, b}; a < 0: of any pair)
+  // whose corners' box lies within `radius` of p, once each, in increasing index: a superset
+  // of the triangles within `radius`, for callers that test many points near p against them.
+  void triangles_near(const Vec3& p, double radius, int32_t a, int32_t b, std::vector<int32_t>& out) const;
   // The region containing p (nearest() without the rest).
   int32_t region_of(const Vec3& p) const { return nearest(p).region; }
 

@@ -22,6 +22,10 @@ struct FidelityParams {
   // the boundary coincides with the input (distance ~0 everywhere, as on a fitted interface)
   // certifying the tolerance would otherwise cost ~250x the samples.
   double refinement_budget = 2.0;
+  // The samples of a block of a triangle (a few grid cells) share one search for the target
+  // triangles near them, then each tests those few; false: every sample searches the whole
+  // target. The same distances either way (the tests compare them), the first sooner.
+  bool shared_searches = true;
 };
 
 struct OneSidedDistance {

@@ -646,6 +646,68 @@ bool BoundaryDistance::any_within(const Vec3& p, double radius, int32_t& witness
   return true;
 }
 
+void BoundaryDistance::triangles_near(const Vec3& p, double radius, int32_t a, int32_t b,
+                                      std::vector<int32_t>& out) const {
+  const Impl& m = *impl_;
+  if (!(radius >= 0.0)) return;
+  const int32_t pair = a < 0 ? -1 : pair_index(m.pairs, a, b);
+  if (a >= 0 && pair < 0) return;
+  const std::size_t first = out.size();
+  const double r2 = radius * radius;
+  const auto take = [&](int32_t t) {
+    if (pair >= 0 && m.triangle_pair[static_cast<std::size_t>(t)] != pair) return;
+    Box3 box;
+    for (const Vec3& v : m.corners[static_cast<std::size_t>(t)]) box.extend(v);
+    if (box.squared_distance(p) <= r2) out.push_back(t);
+  };
+  const uint64_t want = pair < 0 ? ~uint64_t{0} : Impl::pair_bit(pair);
+  if (m.params.structure == DistanceStructure::bvh) {
+    if (m.bvh.nodes.empty()) return;
+    int32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const int32_t index = stack[--top];
+      const auto& node = m.bvh.nodes[static_cast<std::size_t>(index)];
+      if ((m.bvh_pairs[static_cast<std::size_t>(index)] & want) == 0 || node.box.squared_distance(p) > r2)
+        continue;
+      if (node.first_child < 0) {
+        for (int32_t i = node.begin; i < node.end; ++i) take(m.bvh.order[static_cast<std::size_t>(i)]);
+        continue;
+      }
+      stack[top++] = node.first_child + 1;
+      stack[top++] = node.first_child;
+    }
+  } else {
+    if (m.nodes.empty()) return;
+    struct Entry {
+      int32_t node;
+      Vec3 c;
+      double h;
+    };
+    std::vector<Entry> stack{{0, m.root_center, m.root_half}};
+    while (!stack.empty()) {
+      const Entry e = stack.back();
+      stack.pop_back();
+      const OctNode& node = m.nodes[static_cast<std::size_t>(e.node)];
+      const Vec3 hv{e.h, e.h, e.h};
+      if ((node.pairs & want) == 0 || Box3{e.c - hv, e.c + hv}.squared_distance(p) > r2) continue;
+      if (node.first_child < 0) {
+        for (int32_t i = node.begin; i < node.end; ++i) take(m.leaf_triangles[static_cast<std::size_t>(i)]);
+        continue;
+      }
+      const double q = 0.5 * e.h;
+      for (int o = 0; o < 8; ++o)
+        stack.push_back({node.first_child + o,
+                         {e.c.x + ((o & 1) ? q : -q), e.c.y + ((o & 2) ? q : -q), e.c.z + ((o & 4) ? q : -q)},
+                         q});
+    }
+  }
+  // The BVH lists each triangle once, the octree in every leaf it meets.
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+  out.erase(std::unique(out.begin() + static_cast<std::ptrdiff_t>(first), out.end()), out.end());
+}
+
 TriangleMinima BoundaryDistance::minima(std::vector<double> values) const {
   const Impl& m = *impl_;
   if (values.size() != m.triangles.size())

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "tetpress/distance.hpp"
@@ -33,40 +34,159 @@ struct TwoDistances {
   double own = 0.0;
 };
 
+// The target triangles that can be nearest to a block of samples close together, found once
+// for the block: its samples lie within `reach` of their centroid g, so the nearest triangle
+// of each lies within d(g) + 2 reach of g (the distance is 1-Lipschitz). `own`: those of the
+// source triangle's pair, found when a sample first needs them. Past Target::kMostNear
+// triangles a set is not kept, and the block's samples search the whole target.
+struct NearTriangles {
+  Vec3 centroid;
+  double reach = 0.0;
+  // Nearest first: each triangle and the distance from the centroid to its corners' box.
+  std::vector<std::pair<double, int32_t>> all, own;
+  std::vector<int32_t> found;  // scratch of the search
+  bool all_kept = false, own_found = false, own_kept = false;
+  int32_t hint_all = -1, hint_own = -1;  // the nearest of the last sample
+};
+
 // Distances to one side's triangles: closest points only (no side is decided, so the
 // structure has no pseudo-normals or winding numbers). The nearest triangle of all tells
 // whether the own pair's distance is the same, else a search restricted to the pair answers.
 class Target {
  public:
-  Target(const BoundaryModel& model, const std::vector<PairKey>& pairs)
-      : distance_(model, closest_points_only()), pair_(model.triangles.size()), has_pair_(pairs.size(), false) {
+  static constexpr std::size_t kMostNear = 256;
+
+  Target(const BoundaryModel& model, const std::vector<PairKey>& pairs, bool shared_searches)
+      : distance_(model, closest_points_only()),
+        shared_searches_(shared_searches),
+        pair_(model.triangles.size()),
+        has_pair_(pairs.size(), false),
+        corners_(model.triangles.size()),
+        boxes_(model.triangles.size()) {
+    Box3 all;
     for (std::size_t t = 0; t < model.triangles.size(); ++t) {
       const PairKey key = key_of(model.triangle_regions[t]);
       pair_[t] = static_cast<int32_t>(std::lower_bound(pairs.begin(), pairs.end(), key) - pairs.begin());
       has_pair_[static_cast<std::size_t>(pair_[t])] = true;
+      for (std::size_t k = 0; k < 3; ++k) {
+        corners_[t][k] = model.vertices[static_cast<std::size_t>(model.triangles[t][k])];
+        boxes_[t].extend(corners_[t][k]);
+      }
+      all.extend(boxes_[t]);
     }
+    rounding_floor2_ = all.empty() ? 0.0 : 1e-16 * squared_norm(all.size());
   }
   bool has_pair(int32_t pair) const { return has_pair_[static_cast<std::size_t>(pair)]; }
 
-  TwoDistances distances(const Vec3& p, int32_t pair, const PairKey& key) const {
-    const NearestResult any = distance_.closest(p);
+  // The near set of the points within `reach` of `centroid` (the vectors keep their storage).
+  void prepare(const Vec3& centroid, double reach, NearTriangles& near) const {
+    near.centroid = centroid;
+    near.reach = reach;
+    near.all.clear();
+    near.own.clear();
+    near.own_found = near.own_kept = false;
+    near.hint_own = -1;
+    const NearestResult g = distance_.closest(near.centroid);
+    near.hint_all = g.triangle;
+    near.all_kept = collect(g.distance, -1, -1, near, near.all);
+  }
+
+  TwoDistances distances(const Vec3& p, int32_t pair, const PairKey& key, NearTriangles& near) const {
+    const Nearest any = near.all_kept ? nearest_of(p, near.centroid, near.all, near.hint_all)
+                                      : tree_nearest(p, near.hint_all);
+    near.hint_all = any.triangle;
     TwoDistances d{any.distance, kInf};
-    if (any.triangle >= 0 && pair_[static_cast<std::size_t>(any.triangle)] == pair)
+    if (any.triangle >= 0 && pair_[static_cast<std::size_t>(any.triangle)] == pair) {
       d.own = any.distance;
-    else if (has_pair(pair))
-      d.own = distance_.closest_between(p, key.first, key.second).distance;
+    } else if (has_pair(pair)) {
+      if (!near.own_found) {
+        near.own_found = true;
+        const NearestResult g = distance_.closest_between(near.centroid, key.first, key.second);
+        near.hint_own = g.triangle;
+        near.own_kept = collect(g.distance, key.first, key.second, near, near.own);
+      }
+      const Nearest own = near.own_kept ? nearest_of(p, near.centroid, near.own, near.hint_own)
+                                        : tree_nearest_between(p, key, near.hint_own);
+      near.hint_own = own.triangle;
+      d.own = own.distance;
+    }
     return d;
   }
 
  private:
+  struct Nearest {
+    double distance = kInf;
+    int32_t triangle = -1;
+  };
   static DistanceParams closest_points_only() {
     DistanceParams params;
     params.sides = false;
     return params;
   }
+  // The triangles (of pair {a, b}, or all) that can be nearest to a point within reach of the
+  // centroid, whose own distance is `centroid_distance`; false (none kept) past kMostNear.
+  bool collect(double centroid_distance, int32_t a, int32_t b, NearTriangles& near,
+               std::vector<std::pair<double, int32_t>>& out) const {
+    if (!shared_searches_ || !std::isfinite(centroid_distance)) return false;
+    // A margin for the rounding of the distances and of the samples' positions.
+    const double radius = (centroid_distance + 2.0 * near.reach) * (1.0 + 1e-8) + std::sqrt(rounding_floor2_);
+    std::vector<int32_t>& found = near.found;
+    found.clear();
+    distance_.triangles_near(near.centroid, radius, a, b, found);
+    if (found.empty() || found.size() > kMostNear) return false;
+    for (const int32_t t : found)
+      out.emplace_back(std::sqrt(boxes_[static_cast<std::size_t>(t)].squared_distance(near.centroid)), t);
+    std::sort(out.begin(), out.end());
+    return true;
+  }
+  // The least (squared distance, index) over the near set from p, as the whole target's
+  // search finds it. The set comes nearest box first (from the centroid): past a box farther
+  // from the centroid than p is plus the best distance so far, so are the rest; a box farther
+  // from p than the best is not tested. Both with a margin past the rounding of the exact
+  // test. `hint` (one of the set, or -1) is tested first.
+  Nearest nearest_of(const Vec3& p, const Vec3& centroid, const std::vector<std::pair<double, int32_t>>& near,
+                     int32_t hint) const {
+    double best = kInf;
+    double beyond = kInf;  // from the centroid, where the boxes cannot hold a nearer triangle
+    int32_t triangle = -1;
+    const double offset = norm(p - centroid);
+    const auto test = [&](int32_t t) {
+      const auto& v = corners_[static_cast<std::size_t>(t)];
+      const double d2 = closest_point_on_triangle(p, v[0], v[1], v[2]).squared_distance;
+      if (d2 < best || (d2 == best && t < triangle)) {
+        best = d2;
+        triangle = t;
+        beyond = offset + std::sqrt(best) * (1.0 + 1e-6) + std::sqrt(rounding_floor2_);
+      }
+    };
+    if (hint >= 0) test(hint);
+    for (const auto& [from_centroid, t] : near) {
+      if (from_centroid > beyond) break;
+      if (t == hint) continue;
+      const double box = boxes_[static_cast<std::size_t>(t)].squared_distance(p);
+      if (box > best * (1.0 + 1e-6) && box > rounding_floor2_) continue;
+      test(t);
+    }
+    return {triangle < 0 ? kInf : std::sqrt(best), triangle};
+  }
+  Nearest tree_nearest(const Vec3& p, int32_t hint) const {
+    const NearestResult r = distance_.closest(p, hint);
+    return {r.distance, r.triangle};
+  }
+  Nearest tree_nearest_between(const Vec3& p, const PairKey& key, int32_t hint) const {
+    const NearestResult r = distance_.closest_between(p, key.first, key.second, hint);
+    return {r.distance, r.triangle};
+  }
+
   BoundaryDistance distance_;
+  bool shared_searches_;       // FidelityParams::shared_searches
   std::vector<int32_t> pair_;  // per triangle, index into the pairs
   std::vector<bool> has_pair_;
+  std::vector<std::array<Vec3, 3>> corners_;
+  std::vector<Box3> boxes_;
+  // Below this squared distance (1e-8 bbox diagonals, squared) a box proves nothing against
+  // closest_point_on_triangle's rounding.
+  double rounding_floor2_ = 0.0;
 };
 
 // How one triangle is sampled at a spacing: an n-division barycentric grid (sub-edge <=
@@ -131,25 +251,29 @@ struct TriangleSamples {
   int64_t count = 0;
 };
 
-template <class DistancesTo>
-TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const SamplePlan& plan,
-                                const DistancesTo& distances_to) {
-  TriangleSamples samples;
-  double sum_all = 0.0;
-  double sum_own = 0.0;
-  const auto sample = [&](const Vec3& p) {
-    const TwoDistances d = distances_to(p);
-    samples.max_all = std::max(samples.max_all, d.all);
-    samples.max_own = std::max(samples.max_own, d.own);
-    sum_all += d.all;
-    sum_own += d.own;
-    ++samples.count;
+// A triangle's sample points in the plan's order, each with its block: the points of a block
+// lie close together (kBlock x kBlock cells of the grid, or of the rows), so that they share
+// one set of near target triangles.
+constexpr int kBlock = 4;
+
+struct SamplePoints {
+  std::vector<Vec3> points;
+  std::vector<std::pair<int64_t, int32_t>> by_block;  // (block, point), sorted
+};
+
+void sample_points(const Vec3& a, const Vec3& b, const Vec3& c, const SamplePlan& plan, SamplePoints& out) {
+  out.points.clear();
+  out.by_block.clear();
+  const auto add = [&](const Vec3& p, int64_t row, int64_t column) {
+    const auto index = static_cast<int32_t>(out.points.size());
+    out.points.push_back(p);
+    out.by_block.emplace_back((row / kBlock) * (int64_t{1} << 31) + column / kBlock, index);
   };
   if (plan.rows == 0) {
     const int n = plan.n;
     for (int i = 0; i <= n; ++i)
       for (int j = 0; i + j <= n; ++j)
-        sample(a + (static_cast<double>(i) / n) * (b - a) + (static_cast<double>(j) / n) * (c - a));
+        add(a + (static_cast<double>(i) / n) * (b - a) + (static_cast<double>(j) / n) * (c - a), i, j);
   } else {
     // The longest edge p0 p1 and the opposite corner q.
     const std::array<Vec3, 3> corners{a, b, c};
@@ -161,9 +285,55 @@ TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, con
       const double t = static_cast<double>(r) / plan.rows;
       const Vec3 from = p0 + t * (q - p0), to = p1 + t * (q - p1);
       const int divisions = row_divisions(plan.longest, plan.spacing, r, plan.rows);
-      for (int i = 0; i <= divisions; ++i) sample(from + (static_cast<double>(i) / divisions) * (to - from));
+      for (int i = 0; i <= divisions; ++i)
+        add(from + (static_cast<double>(i) / divisions) * (to - from), r, i);
     }
-    sample(q);
+    add(q, plan.rows, 0);
+  }
+  std::sort(out.by_block.begin(), out.by_block.end());
+}
+
+// Per thread, the buffers of sample_triangle.
+struct SampleScratch {
+  SamplePoints points;
+  std::vector<TwoDistances> distances;
+  NearTriangles near;
+};
+
+// The distances of one triangle's samples, as its plan says: measured block by block (each
+// block's near set once), then taken in the plan's order (the same sums in the same order).
+TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const SamplePlan& plan,
+                                const Target& target, int32_t pair, const PairKey& key,
+                                SampleScratch& scratch) {
+  sample_points(a, b, c, plan, scratch.points);
+  const std::vector<Vec3>& points = scratch.points.points;
+  const auto& by_block = scratch.points.by_block;
+  scratch.distances.resize(points.size());
+  for (std::size_t first = 0; first < by_block.size();) {
+    std::size_t last = first;
+    Vec3 sum;
+    while (last < by_block.size() && by_block[last].first == by_block[first].first)
+      sum += points[static_cast<std::size_t>(by_block[last++].second)];
+    const Vec3 centroid = (1.0 / static_cast<double>(last - first)) * sum;
+    double reach = 0.0;
+    for (std::size_t k = first; k < last; ++k)
+      reach = std::max(reach, norm(points[static_cast<std::size_t>(by_block[k].second)] - centroid));
+    target.prepare(centroid, reach, scratch.near);
+    for (std::size_t k = first; k < last; ++k) {
+      const auto i = static_cast<std::size_t>(by_block[k].second);
+      scratch.distances[i] = target.distances(points[i], pair, key, scratch.near);
+    }
+    first = last;
+  }
+  TriangleSamples samples;
+  double sum_all = 0.0;
+  double sum_own = 0.0;
+  for (const TwoDistances& d : scratch.distances) {
+    samples.max_all = std::max(samples.max_all, d.all);
+    samples.max_own = std::max(samples.max_own, d.own);
+    sum_all += d.all;
+    sum_own += d.own;
+    ++samples.count;
   }
   samples.mean_all = sum_all / static_cast<double>(samples.count);
   samples.mean_own = sum_own / static_cast<double>(samples.count);
@@ -198,11 +368,11 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
   const auto corner = [&](std::size_t t, int k) {
     return source.vertices[static_cast<std::size_t>(source.triangles[t][static_cast<std::size_t>(k)])];
   };
+  tbb::enumerable_thread_specific<SampleScratch> scratch;
   const auto measure = [&](std::size_t t) {
     const int32_t pair = pair_of[t];
-    const PairKey& key = pairs[static_cast<std::size_t>(pair)];
-    samples[t] = sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), plans[t],
-                                 [&](const Vec3& p) { return target.distances(p, pair, key); });
+    samples[t] = sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), plans[t], target, pair,
+                                 pairs[static_cast<std::size_t>(pair)], scratch.local());
   };
   tbb::parallel_for(std::size_t{0}, count, [&](std::size_t t) {
     const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
@@ -331,8 +501,8 @@ FidelityReport measure_fidelity_report(const BoundaryModel& input, const TetMesh
   const double diagonal = report.global.diagonal;
   const double spacing = params.spacing_fraction * diagonal;
   const double tolerance = params.tolerance_fraction * diagonal;
-  const Target to_input(input, pairs);
-  const Target to_mesh(surface, pairs);
+  const Target to_input(input, pairs, params.shared_searches);
+  const Target to_mesh(surface, pairs, params.shared_searches);
   const OneSidedResult mesh_to_input =
       sample_distances(surface, pairs, to_input, spacing, tolerance, params.refinement_budget);
   const OneSidedResult input_to_mesh =

@@ -271,6 +271,51 @@ TEST(BoundaryDistance, TwoBoxesSidesAndInterface) {
   }
 }
 
+// triangles_near: exactly the triangles of the pair whose corners' box lies within the
+// radius, each once, in increasing index, after what `out` held; both structures.
+TEST(BoundaryDistance, TrianglesNearAreThoseWhoseBoxIsWithin) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  BoundaryModel soup;
+  soup.source = "soup";
+  for (int t = 0; t < 400; ++t) {
+    const Vec3 centre{unit(rng), unit(rng), unit(rng)};
+    const double size = 0.01 + 0.1 * unit(rng);
+    const auto base = static_cast<int32_t>(soup.vertices.size());
+    for (int k = 0; k < 3; ++k)
+      soup.vertices.push_back(centre + size * Vec3{unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5});
+    soup.triangles.push_back({base, base + 1, base + 2});
+    soup.triangle_regions.push_back(t % 3 == 0 ? RegionPair{1, 2} : RegionPair{1, 0});
+  }
+  for (const auto structure : {DistanceStructure::octree, DistanceStructure::bvh}) {
+    DistanceParams params;
+    params.structure = structure;
+    params.sides = false;
+    const BoundaryDistance d(soup, params);
+    for (int q = 0; q < 200; ++q) {
+      const Vec3 p{1.4 * unit(rng) - 0.2, 1.4 * unit(rng) - 0.2, 1.4 * unit(rng) - 0.2};
+      const double radius = 0.3 * unit(rng);
+      const int32_t a = q % 3 == 0 ? -1 : 1;
+      const int32_t b = q % 3 == 1 ? 2 : 0;
+      std::vector<int32_t> expected{-7};
+      for (std::size_t t = 0; t < soup.triangles.size(); ++t) {
+        const RegionPair& r = soup.triangle_regions[t];
+        if (a >= 0 && !(std::min(r.from, r.to) == std::min(a, b) && std::max(r.from, r.to) == std::max(a, b)))
+          continue;
+        Box3 box;
+        for (const int32_t v : soup.triangles[t]) box.extend(soup.vertices[static_cast<std::size_t>(v)]);
+        if (box.squared_distance(p) <= radius * radius) expected.push_back(static_cast<int32_t>(t));
+      }
+      std::vector<int32_t> found{-7};
+      d.triangles_near(p, radius, a, b, found);
+      EXPECT_EQ(found, expected) << "query " << q;
+    }
+    std::vector<int32_t> none;
+    d.triangles_near({0.5, 0.5, 0.5}, 1.0, 3, 4, none);  // no triangle has the pair
+    EXPECT_TRUE(none.empty());
+  }
+}
+
 TEST(BoundaryDistance, RejectsBadInput) {
   BoundaryModel m = two_boxes();
   m.triangles[3][1] = 99;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <random>
 
 #include "tetpress/fidelity.hpp"
 #include "tetpress/quality.hpp"
@@ -197,6 +198,62 @@ TEST(InterfaceFidelity, SingleRegionGivesOnePairEqualToTheGlobalFigures) {
   EXPECT_EQ(pair.input_to_mesh.max, global.input_to_mesh.max);
   EXPECT_EQ(pair.input_to_mesh.mean, global.input_to_mesh.mean);
   EXPECT_EQ(pair.input_to_mesh.samples, global.input_to_mesh.samples);
+}
+
+// The box rectangle as k x k squares of two triangles each (a finer input than two_boxes).
+void add_fine_rectangle(BoundaryModel& model, const Vec3& origin, const Vec3& u, const Vec3& v, int k,
+                        RegionPair regions) {
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j)
+      add_rectangle(model, origin + (double(i) / k) * u + (double(j) / k) * v, (1.0 / k) * u, (1.0 / k) * v,
+                    regions);
+}
+
+BoundaryModel fine_two_boxes(int k) {
+  BoundaryModel model;
+  model.source = "fine two boxes";
+  const BoundaryModel coarse = two_boxes(true);
+  for (std::size_t t = 0; t < coarse.triangles.size(); t += 2) {  // each rectangle: corners 0, 1, 3
+    const auto& tri = coarse.triangles[t];
+    const Vec3& o = coarse.vertices[static_cast<std::size_t>(tri[0])];
+    const Vec3 u = coarse.vertices[static_cast<std::size_t>(tri[1])] - o;
+    const Vec3 w = coarse.vertices[static_cast<std::size_t>(coarse.triangles[t + 1][2])] - o;
+    add_fine_rectangle(model, o, u, w, k, coarse.triangle_regions[t]);
+  }
+  return model;
+}
+
+// Every sample's distance is the same whether a block of samples shares one search for the
+// target triangles near it or each sample searches the whole target: the figures are equal,
+// to the bit, globally and per pair, for an input coarser than the mesh and for one finer.
+TEST(InterfaceFidelity, SharedSearchesGiveTheSameFigures) {
+  TetMesh mesh = test::kuhn_grid(6);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.04, 0.04);
+  for (Vec3& p : mesh.vertices) p = (1.0 / 3.0) * p + Vec3{jitter(rng), jitter(rng), jitter(rng)};
+  ASSERT_EQ(summarize_quality(mesh).n_nonpositive, 0);
+  for (const BoundaryModel& input : {two_boxes(true), fine_two_boxes(9)}) {
+    FidelityParams shared{.spacing_fraction = 4e-3};
+    FidelityParams alone = shared;
+    alone.shared_searches = false;
+    const FidelityReport a = measure_fidelity_report(input, mesh, shared);
+    const FidelityReport b = measure_fidelity_report(input, mesh, alone);
+    EXPECT_GT(a.global.hausdorff(), 0.02);
+    EXPECT_GT(a.global.input_to_mesh.samples, 10000);
+    EXPECT_EQ(a.global.mesh_to_input.max, b.global.mesh_to_input.max);
+    EXPECT_EQ(a.global.mesh_to_input.mean, b.global.mesh_to_input.mean);
+    EXPECT_EQ(a.global.mesh_to_input.samples, b.global.mesh_to_input.samples);
+    EXPECT_EQ(a.global.input_to_mesh.max, b.global.input_to_mesh.max);
+    EXPECT_EQ(a.global.input_to_mesh.mean, b.global.input_to_mesh.mean);
+    EXPECT_EQ(a.global.input_to_mesh.samples, b.global.input_to_mesh.samples);
+    ASSERT_EQ(a.pairs.size(), b.pairs.size());
+    for (std::size_t k = 0; k < a.pairs.size(); ++k) {
+      EXPECT_EQ(a.pairs[k].mesh_to_input.max, b.pairs[k].mesh_to_input.max) << k;
+      EXPECT_EQ(a.pairs[k].mesh_to_input.mean, b.pairs[k].mesh_to_input.mean) << k;
+      EXPECT_EQ(a.pairs[k].input_to_mesh.max, b.pairs[k].input_to_mesh.max) << k;
+      EXPECT_EQ(a.pairs[k].input_to_mesh.mean, b.pairs[k].input_to_mesh.mean) << k;
+    }
+  }
 }
 
 TEST(InterfaceFidelity, PairsOnOneSideOnlyAreCountedAndInfinite) {
