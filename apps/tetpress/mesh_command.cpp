@@ -238,6 +238,7 @@ int run_mesh(const MeshCommandOptions& options) {
   job.run(progress, [&](MeshJobLevel& level) {
     const std::filesystem::path output = level_path(options.output, level.result.stats.global_level, several);
     if (progress) progress(several ? fmt::format("write l{}", level.result.stats.global_level) : "write", 0.0);
+    write_options.boundary = level.boundary ? &*level.boundary : nullptr;
     write_tet_mesh(output, level.result.mesh, write_options);
     if (progress) progress(several ? fmt::format("write l{}", level.result.stats.global_level) : "write", 1.0);
     evaluate_seconds += level.evaluate_seconds;

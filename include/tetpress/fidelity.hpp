@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tetpress/boundary_model.hpp"
+#include "tetpress/quality.hpp"
 #include "tetpress/tet_mesh.hpp"
 
 namespace tetpress {
@@ -46,7 +47,12 @@ struct Fidelity {
 // As a BoundaryModel on the mesh's vertices: each face with its region pair {a, b} (the faces'
 // normals point from the larger label a into the smaller b; boundary_faces()).
 BoundaryModel mesh_boundary(const TetMesh& mesh);
+// The same from the mesh's boundary_faces(), where the caller has them.
+BoundaryModel mesh_boundary(const TetMesh& mesh, const std::vector<FacePatch>& faces);
 Fidelity measure_fidelity(const BoundaryModel& input, const TetMesh& mesh, const FidelityParams& params = {});
+// The same against a mesh boundary from mesh_boundary() (one boundary for several measures).
+Fidelity measure_fidelity(const BoundaryModel& input, const BoundaryModel& surface,
+                          const FidelityParams& params = {});
 
 // The fidelity of one interface: the mesh faces between regions a and b (a hull face is
 // {0, its tet's label}) against the input triangles whose unordered region pair is {a, b}.
@@ -81,6 +87,8 @@ struct FidelityReport {
   std::vector<PairFidelity> pairs;
 };
 FidelityReport measure_fidelity_report(const BoundaryModel& input, const TetMesh& mesh,
+                                       const FidelityParams& params = {});
+FidelityReport measure_fidelity_report(const BoundaryModel& input, const BoundaryModel& surface,
                                        const FidelityParams& params = {});
 
 }  // namespace tetpress

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,9 @@ struct MeshJobLevel {
   Fidelity solid_fidelity;
   int64_t internal_triangles = 0;
   LostParts lost;              // measured with the fidelity (zeros unless)
+  // boundary_faces(result.mesh), found for the fidelity and kept for the writer (none when
+  // the fidelity is not measured).
+  std::optional<std::vector<FacePatch>> boundary;
   bool fitted = false;         // the compression ran: the fidelity means something
   double seconds = 0.0;        // the pipeline and quality time of this level
   double evaluate_seconds = 0.0;  // the fidelity measurement

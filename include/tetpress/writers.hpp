@@ -15,6 +15,8 @@ struct WriteOptions {
   std::string msh_version = "4.1";  // MSH only: "4.1" or "2.2"
   bool binary = false;              // MSH only (4.1 and 2.2): binary instead of ASCII
   bool write_boundary = true;       // also write the boundary/interface triangles (not .vtu)
+  // The mesh's boundary_faces() where the caller has them (nullptr: found here).
+  const std::vector<FacePatch>* boundary = nullptr;
 };
 
 // Writes `mesh` to `path`; the format is chosen by the extension (case-insensitive):

@@ -351,10 +351,13 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
   level.fitted = stop_after == PipelineStage::compress || stop_after == PipelineStage::finish;
   if (level.fitted && !mesh_options_.winding_solid) warn_of_region_volumes(level);
   if (level.fitted && options_.measure_fidelity) {
+    // The boundary faces before the evaluation's time: the writer takes them from here.
+    level.boundary = boundary_faces(level.result.mesh);
     const auto evaluate_start = std::chrono::steady_clock::now();
     const std::string stage = resolutions_.size() > 1 ? fmt::format("fidelity l{}", level.result.stats.global_level) : "fidelity";
     if (progress) progress(stage, 0.0);
-    level.fidelity = measure_fidelity_report(model_, level.result.mesh);
+    const BoundaryModel surface = mesh_boundary(level.result.mesh, *level.boundary);
+    level.fidelity = measure_fidelity_report(model_, surface);
     const std::vector<uint8_t>& internal = level.result.internal_triangles;
     level.internal_triangles = std::count(internal.begin(), internal.end(), uint8_t{1});
     if (level.internal_triangles > 0) {
@@ -369,7 +372,7 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
         if (t < model_.triangle_patch.size())
           solid_surface.triangle_patch.push_back(model_.triangle_patch[t]);
       }
-      level.solid_fidelity = measure_fidelity(solid_surface, level.result.mesh);
+      level.solid_fidelity = measure_fidelity(solid_surface, surface);
     }
     level.lost = find_lost_parts(model_, level.result.mesh, level.result.stats.finest_edge_length);
     if (level.lost.lost > 0)

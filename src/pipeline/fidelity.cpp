@@ -462,10 +462,14 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
 }  // namespace
 
 BoundaryModel mesh_boundary(const TetMesh& mesh) {
+  return mesh_boundary(mesh, boundary_faces(mesh));
+}
+
+BoundaryModel mesh_boundary(const TetMesh& mesh, const std::vector<FacePatch>& faces) {
   BoundaryModel surface;
   surface.vertices = mesh.vertices;
   surface.source = "mesh boundary";
-  for (const FacePatch& patch : boundary_faces(mesh)) {
+  for (const FacePatch& patch : faces) {
     for (const auto& triangle : patch.triangles) {
       surface.triangles.push_back(triangle);
       surface.triangle_regions.push_back({patch.a, patch.b});
@@ -476,9 +480,13 @@ BoundaryModel mesh_boundary(const TetMesh& mesh) {
 
 FidelityReport measure_fidelity_report(const BoundaryModel& input, const TetMesh& mesh,
                                        const FidelityParams& params) {
+  return measure_fidelity_report(input, mesh_boundary(mesh), params);
+}
+
+FidelityReport measure_fidelity_report(const BoundaryModel& input, const BoundaryModel& surface,
+                                       const FidelityParams& params) {
   FidelityReport report;
   report.global.diagonal = bounding_box(input).diagonal();
-  const BoundaryModel surface = mesh_boundary(mesh);
   // The pairs of either side, sorted, and their counts.
   std::vector<PairKey> pairs;
   for (const RegionPair& regions : surface.triangle_regions) pairs.push_back(key_of(regions));
@@ -520,6 +528,11 @@ FidelityReport measure_fidelity_report(const BoundaryModel& input, const TetMesh
 
 Fidelity measure_fidelity(const BoundaryModel& input, const TetMesh& mesh, const FidelityParams& params) {
   return measure_fidelity_report(input, mesh, params).global;
+}
+
+Fidelity measure_fidelity(const BoundaryModel& input, const BoundaryModel& surface,
+                          const FidelityParams& params) {
+  return measure_fidelity_report(input, surface, params).global;
 }
 
 std::vector<PairFidelity> measure_interface_fidelity(const BoundaryModel& input, const TetMesh& mesh,

@@ -85,10 +85,16 @@ void write_tet_mesh(const std::filesystem::path& path, const TetMesh& mesh, cons
   if (mesh.tets.empty()) {
     throw InvalidInput(fmt::format("{}: the mesh has no tetrahedra", path.string()));
   }
-  std::vector<FacePatch> patches;
+  std::vector<FacePatch> found;
+  const std::vector<FacePatch>* boundary = &found;  // none for .vtu or without write_boundary
   if (options.write_boundary && format != Format::kVtu) {
-    patches = boundary_faces(mesh);
+    if (options.boundary != nullptr) {
+      boundary = options.boundary;
+    } else {
+      found = boundary_faces(mesh);
+    }
   }
+  const std::vector<FacePatch>& patches = *boundary;
 
   std::vector<std::filesystem::path> targets;
   if (format == Format::kTetgen) {

@@ -278,6 +278,34 @@ TEST(Writers, OutputIsDeterministic) {
   }
 }
 
+// The boundary faces a caller found already (WriteOptions::boundary) are what the writer
+// would find: the same bytes in every format; and they are what it writes (an emptied patch
+// list leaves the MSH with volumes only).
+TEST(Writers, GivenBoundaryFacesAreWrittenAsFound) {
+  TempDir dir;
+  const TetMesh mesh = two_region_mesh(5, 0.1);
+  const std::vector<FacePatch> boundary = boundary_faces(mesh);
+  const auto read = [](const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  for (const auto& c : format_cases()) {
+    WriteOptions given = c.options;
+    given.boundary = &boundary;
+    write_tet_mesh(dir.path() / ("a_" + c.file), mesh, c.options);
+    write_tet_mesh(dir.path() / ("b_" + c.file), mesh, given);
+    EXPECT_EQ(read(dir.path() / ("a_" + c.file)), read(dir.path() / ("b_" + c.file))) << c.file;
+  }
+  const std::vector<FacePatch> none;
+  WriteOptions empty;
+  empty.boundary = &none;
+  write_tet_mesh(dir.path() / "none.msh", mesh, empty);
+  WriteOptions volumes;
+  volumes.write_boundary = false;
+  write_tet_mesh(dir.path() / "volumes.msh", mesh, volumes);
+  EXPECT_EQ(read(dir.path() / "none.msh"), read(dir.path() / "volumes.msh"));
+}
+
 TEST(Writers, TetgenWritesNodeEleFaceFromTheBaseName) {
   TempDir dir;
   const TetMesh mesh = two_region_mesh(2, 0.0);
