@@ -5,5 +5,6 @@ if(TARGET benchmark::benchmark)
   target_include_directories(bench_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(bench_io PRIVATE tetpress_io_surface benchmark::benchmark tetpress_flags)
   add_executable(bench_write bench_write.cpp)
+  target_include_directories(bench_write PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # writers/fixtures.hpp
   target_link_libraries(bench_write PRIVATE tetpress_writers benchmark::benchmark tetpress_flags)
 endif()
