@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "tetpress/boundary_model.hpp"
@@ -27,6 +28,8 @@ struct FidelityParams {
   // triangles near them, then each tests those few; false: every sample searches the whole
   // target. The same distances either way (the tests compare them), the first sooner.
   bool shared_searches = true;
+  // The fraction measured, now and then, from the calling thread (empty: not told).
+  std::function<void(double fraction)> progress = {};
 };
 
 struct OneSidedDistance {

@@ -357,9 +357,13 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
     const std::string stage = resolutions_.size() > 1 ? fmt::format("fidelity l{}", level.result.stats.global_level) : "fidelity";
     if (progress) progress(stage, 0.0);
     const BoundaryModel surface = mesh_boundary(level.result.mesh, *level.boundary);
-    level.fidelity = measure_fidelity_report(model_, surface);
     const std::vector<uint8_t>& internal = level.result.internal_triangles;
     level.internal_triangles = std::count(internal.begin(), internal.end(), uint8_t{1});
+    // With internal triangles the solid's surface is measured too: the two halves of the stage.
+    const double share = level.internal_triangles > 0 ? 0.5 : 1.0;
+    FidelityParams params;
+    if (progress) params.progress = [&](double fraction) { progress(stage, share * fraction); };
+    level.fidelity = measure_fidelity_report(model_, surface, params);
     if (level.internal_triangles > 0) {
       BoundaryModel solid_surface = model_;
       solid_surface.triangles.clear();
@@ -372,7 +376,8 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
         if (t < model_.triangle_patch.size())
           solid_surface.triangle_patch.push_back(model_.triangle_patch[t]);
       }
-      level.solid_fidelity = measure_fidelity(solid_surface, surface);
+      if (progress) params.progress = [&](double fraction) { progress(stage, 0.5 + 0.5 * fraction); };
+      level.solid_fidelity = measure_fidelity(solid_surface, surface, params);
     }
     level.lost = find_lost_parts(model_, level.result.mesh, level.result.stats.finest_edge_length);
     if (level.lost.lost > 0)

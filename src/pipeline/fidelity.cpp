@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <tuple>
 #include <utility>
@@ -353,8 +354,11 @@ struct OneSidedResult {
 // pair -- by more than `tolerance`: the distance is 1-Lipschitz) are sampled again twice as
 // finely, a few rounds, the largest excess first, within a budget of `refinement_budget`
 // times the initial sample count for each of the two maxima.
-OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<PairKey>& pairs, const Target& target,
-                                double spacing, double tolerance, double refinement_budget) {
+// `done(fraction)` (from the calling thread) after each sixteenth of the first pass (to 0.8),
+// after each refinement round, and at the end (1).
+OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<PairKey>& pairs,
+                                const Target& target, double spacing, double tolerance,
+                                double refinement_budget, const std::function<void(double)>& done) {
   const std::size_t count = source.triangles.size();
   const std::size_t npairs = pairs.size();
   std::vector<int32_t> pair_of(count);
@@ -374,12 +378,16 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
     samples[t] = sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), plans[t], target, pair,
                                  pairs[static_cast<std::size_t>(pair)], scratch.local());
   };
-  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t t) {
-    const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
-    plans[t] = sample_plan(a, b, c, spacing, 0);
-    area[t] = 0.5 * norm(triangle_area_vector(a, b, c));
-    measure(t);
-  });
+  constexpr std::size_t kPieces = 16;
+  for (std::size_t piece = 0; piece < kPieces; ++piece) {
+    tbb::parallel_for(count * piece / kPieces, count * (piece + 1) / kPieces, [&](std::size_t t) {
+      const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
+      plans[t] = sample_plan(a, b, c, spacing, 0);
+      area[t] = 0.5 * norm(triangle_area_vector(a, b, c));
+      measure(t);
+    });
+    if (done) done(0.8 * static_cast<double>(piece + 1) / kPieces);
+  }
   double max_all = 0.0;
   std::vector<double> max_own(npairs, 0.0);
   int64_t initial_samples = 0;
@@ -433,7 +441,9 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
       measure(t);
     });
     for (const auto& [t, finer] : chosen) update_maxima(t);
+    if (done) done(0.8 + 0.2 * (round + 1) / kRefinementRounds);
   }
+  if (done) done(1.0);  // also when the rounds ended early
 
   OneSidedResult result;
   result.per_pair.assign(npairs, OneSidedDistance{});
@@ -512,9 +522,13 @@ FidelityReport measure_fidelity_report(const BoundaryModel& input, const Boundar
   const Target to_input(input, pairs, params.shared_searches);
   const Target to_mesh(surface, pairs, params.shared_searches);
   const OneSidedResult mesh_to_input =
-      sample_distances(surface, pairs, to_input, spacing, tolerance, params.refinement_budget);
+      sample_distances(surface, pairs, to_input, spacing, tolerance, params.refinement_budget, [&](double f) {
+        if (params.progress) params.progress(0.5 * f);
+      });
   const OneSidedResult input_to_mesh =
-      sample_distances(input, pairs, to_mesh, spacing, tolerance, params.refinement_budget);
+      sample_distances(input, pairs, to_mesh, spacing, tolerance, params.refinement_budget, [&](double f) {
+        if (params.progress) params.progress(0.5 + 0.5 * f);
+      });
   report.global.mesh_to_input = mesh_to_input.all;
   report.global.input_to_mesh = input_to_mesh.all;
   for (std::size_t k = 0; k < pairs.size(); ++k) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <random>
+#include <thread>
 
 #include "tetpress/fidelity.hpp"
 #include "tetpress/quality.hpp"
@@ -254,6 +255,30 @@ TEST(InterfaceFidelity, SharedSearchesGiveTheSameFigures) {
       EXPECT_EQ(a.pairs[k].input_to_mesh.mean, b.pairs[k].input_to_mesh.mean) << k;
     }
   }
+}
+
+// The progress: told from the calling thread, never going back, through both directions'
+// first passes (16 steps each) to 1; the figures are those measured without it.
+TEST(InterfaceFidelity, ProgressRisesToOneFromTheCallingThread) {
+  const TetMesh mesh = test::kuhn_grid(4, 0.15, 7);
+  std::vector<double> told;
+  const std::thread::id caller = std::this_thread::get_id();
+  bool other_thread = false;
+  FidelityParams params = kParams;
+  params.progress = [&](double fraction) {
+    told.push_back(fraction);
+    other_thread = other_thread || std::this_thread::get_id() != caller;
+  };
+  const FidelityReport report = measure_fidelity_report(two_boxes(true), mesh, params);
+  EXPECT_FALSE(other_thread);
+  ASSERT_GE(told.size(), 34u);
+  EXPECT_TRUE(std::is_sorted(told.begin(), told.end()));
+  EXPECT_GT(told.front(), 0.0);
+  EXPECT_EQ(told.back(), 1.0);
+  EXPECT_NE(std::find(told.begin(), told.end(), 0.5), told.end());  // the first direction's end
+  const FidelityReport quiet = measure_fidelity_report(two_boxes(true), mesh, kParams);
+  EXPECT_EQ(report.global.hausdorff(), quiet.global.hausdorff());
+  EXPECT_EQ(report.global.mean_symmetric(), quiet.global.mean_symmetric());
 }
 
 TEST(InterfaceFidelity, PairsOnOneSideOnlyAreCountedAndInfinite) {
