@@ -3,6 +3,8 @@
 # whole-process wall time, tets/s, peak memory and bytes per tet, dihedral range), TetGen 1.5
 # and Gmsh HXT on the same surfaces beside it, and optionally a size sweep of the per-tet time.
 # Usage: bench/pipeline/bench_mesh.sh [build_dir] [--sweep model:level,level,...] [case ...]
+#   --sweep: per level the seconds per million output tets, whole and per stage (other: reading,
+#   distances, feature sizes, diamonds, regions, writing), and at the end the slowest / fastest.
 #   case = model:edge[:hxt_size:tetgen_volume]; the peers run only where their sizes are given
 #   (pick them so that all three make about as many tets). Models: .obj / .off, or a multi-region
 #   .json / .msh (tetpress only). Default: spot at -e 0.5% with both peers near 1M tets, saltdome
@@ -116,21 +118,29 @@ if [ -n "$sweep" ]; then
   model="${sweep%%:*}"
   levels="${sweep#*:}"
   echo
-  echo "size sweep: seconds per million output tets (whole process less the evaluation)"
-  printf '%-6s %9s %8s %8s %7s %6s\n' level tets wall_s s/Mtet ratio B/tet
-  first=""
+  echo "size sweep: seconds per million output tets (whole process less the evaluation; stages too)"
+  printf '%-6s %9s %8s %8s %7s %6s %6s %6s %6s %6s %6s\n' level tets wall_s s/Mtet ratio B/tet grid dmesh compr improve other
+  : > "$work/sweep"
   for level in ${levels//,/ }; do
     /usr/bin/time -f '%e %M' -o "$work/time" "$tetpress" "$model" -l "$level" -o "$work/mesh.msh" \
       --report "$work/report.json" -q
     read -r wall rss_kb < "$work/time"
-    row="$("$python" - "$work/report.json" "$level" "$wall" "$rss_kb" "${first:-0}" <<'PY'
+    "$python" - "$work/report.json" "$level" "$wall" "$rss_kb" "$work/sweep" <<'PY'
 import json, sys
-r = json.load(open(sys.argv[1])); level, wall, rss_kb, first = sys.argv[2], float(sys.argv[3]), int(sys.argv[4]), float(sys.argv[5])
-tets = r["quality"]["tets"]; per = (wall - r.get("evaluate_seconds", 0.0)) / tets * 1e6
-print(f"{per:.6f} {level:<6} {tets:>9} {wall:>8.2f} {per:>8.2f} {per / (first or per):>7.2f} {rss_kb * 1024 / tets:>6.0f}")
+r = json.load(open(sys.argv[1])); level, wall, rss_kb, seen = sys.argv[2], float(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
+tets = r["quality"]["tets"]; s = r["seconds"]; per = (wall - r.get("evaluate_seconds", 0.0)) / tets * 1e6
+firsts = [float(line) for line in open(seen)]
+stages = {k: s.get(k, 0.0) / tets * 1e6 for k in ("grid", "dmesh", "compress", "improve")}
+other = per - sum(stages.values())
+print(f"{level:<6} {tets:>9} {wall:>8.2f} {per:>8.2f} {per / (firsts[0] if firsts else per):>7.2f} {rss_kb * 1024 / tets:>6.0f} "
+      f"{stages['grid']:>6.2f} {stages['dmesh']:>6.2f} {stages['compress']:>6.2f} {stages['improve']:>6.2f} {other:>6.2f}")
+open(seen, "a").write(f"{per}\n")
 PY
-)"
-    [ -n "$first" ] || first="${row%% *}"
-    echo "${row#* }"
   done
+  "$python" - "$work/sweep" <<'PY'
+import sys
+per = [float(line) for line in open(sys.argv[1])]
+if per:
+    print(f"flatness: slowest / fastest s/Mtet = {max(per):.2f} / {min(per):.2f} = {max(per) / min(per):.2f}x")
+PY
 fi
