@@ -250,6 +250,37 @@ TEST(EdgeContraction, AVertexOfTheEdgeTetsOnlyIsNeverLost) {
                                     anywhere, 0, 1, plan));
 }
 
+TEST(EdgeContraction, TwoHullFacesAreNeverGluedTogether) {
+  // Around the edge 2-3 the tets V = (0, 4, 2, 3), X = (4, 5, 2, 3) and U = (1, 2, 3, 5) leave
+  // the hull faces (0, 2, 3) and (1, 2, 3) facing each other; E = (0, 1, 4, 2) holds the edge
+  // 0-1 and Y = (1, 2, 4, 5) joins the star of 1 round to U. Merging 0 into 1 turns V into
+  // (1, 4, 2, 3), whose face (1, 2, 3) is U's: two tets on one face, both seeing the hull
+  // there, a crack the topology cannot hold (a later edit found a cavity face uncovered: cow
+  // -e 1% with a slightly different compression). The link of 1 afterwards, (2, 4, 5),
+  // (2, 3, 5) and (4, 2, 3), is a disk, so only this rule refuses it.
+  TetMesh mesh;
+  mesh.vertices = {{1, 0.1, 0.5}, {1, -0.1, 0.5}, {0, 0, 0}, {0, 0, 1}, {0.5, 1, 0.5}, {0.5, -1, 0.5}};
+  mesh.tets = {{0, 1, 4, 2}, {0, 4, 2, 3}, {4, 5, 2, 3}, {1, 2, 4, 5}, {1, 2, 3, 5}};
+  mesh.tet_region.assign(mesh.tets.size(), 1);
+  orient(mesh);
+  const TetTopology topology(mesh);
+  const std::vector<VertexRole> roles(mesh.vertices.size(), VertexRole::surface);
+  const std::vector<uint8_t> pending(mesh.vertices.size(), 0);
+  const ConstraintFn anywhere = [](int32_t, const Vec3& p) { return ConstraintPoint{p, {0, 0, 1}}; };
+  ContractionPlan plan;
+  EXPECT_FALSE(plan_edge_contraction(topology, mesh.vertices, roles, pending, anywhere, 0, 1, plan));
+  // Without U the same contraction is fine: (1, 2, 3) becomes a hull face of one tet.
+  TetMesh without_u = mesh;
+  without_u.tets.pop_back();
+  without_u.tet_region.pop_back();
+  TetTopology without_u_topology(without_u);
+  ASSERT_TRUE(plan_edge_contraction(without_u_topology, without_u.vertices, roles, pending, anywhere, 0, 1, plan));
+  const TetMesh out = contract(without_u, without_u_topology, plan);
+  expect_valid_without(out, 0);
+  EXPECT_EQ(out.tets.size(), 3u);
+  EXPECT_EQ(hull_faces(out).count({1, 2, 3}), 1u);
+}
+
 TEST(EdgeContraction, LinkIsASphereOrADisk) {
   using Faces = std::vector<std::array<int32_t, 3>>;
   const Faces tetrahedron{{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
