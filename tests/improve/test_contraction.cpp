@@ -74,6 +74,18 @@ TetMesh pyramid_with_base_centre() {
 }
 
 const ConstraintFn kPlaneZ0 = [](int32_t, const Vec3& p) { return ConstraintPoint{{p.x, p.y, 0.0}, {0, 0, 1}}; };
+// A target that every point lies on.
+const ConstraintFn kAnywhere = [](int32_t, const Vec3& p) { return ConstraintPoint{p, {0, 0, 1}}; };
+
+// Whether gone merges into kept on `mesh` (oriented) with every vertex on a surface that
+// holds any point (kAnywhere) and none pending.
+bool contracts_on_any_surface(const TetMesh& mesh, int32_t gone, int32_t kept) {
+  const TetTopology topology(mesh);
+  const std::vector<VertexRole> roles(mesh.vertices.size(), VertexRole::surface);
+  const std::vector<uint8_t> pending(mesh.vertices.size(), 0);
+  ContractionPlan plan;
+  return plan_edge_contraction(topology, mesh.vertices, roles, pending, kAnywhere, gone, kept, plan);
+}
 
 TEST(EdgeContraction, InteriorVertexIntoAHullNeighbour) {
   const TetMesh mesh = split_octahedron();
@@ -217,12 +229,7 @@ TEST(EdgeContraction, AnInnerFaceIsNeverExposedAsHull) {
   mesh.tets = {{0, 1, 2, 3}, {1, 2, 3, 4}};
   mesh.tet_region.assign(mesh.tets.size(), 1);
   orient(mesh);
-  const TetTopology topology(mesh);
-  const std::vector<VertexRole> roles(mesh.vertices.size(), VertexRole::surface);
-  const std::vector<uint8_t> pending(mesh.vertices.size(), 0);
-  const ConstraintFn anywhere = [](int32_t, const Vec3& p) { return ConstraintPoint{p, {0, 0, 1}}; };
-  ContractionPlan plan;
-  EXPECT_FALSE(plan_edge_contraction(topology, mesh.vertices, roles, pending, anywhere, 0, 1, plan));
+  EXPECT_FALSE(contracts_on_any_surface(mesh, 0, 1));
 }
 
 TEST(EdgeContraction, AVertexOfTheEdgeTetsOnlyIsNeverLost) {
@@ -238,16 +245,15 @@ TEST(EdgeContraction, AVertexOfTheEdgeTetsOnlyIsNeverLost) {
   std::vector<VertexRole> roles(mesh.vertices.size(), VertexRole::surface);
   roles[5] = VertexRole::fixed;
   const std::vector<uint8_t> pending(mesh.vertices.size(), 0);
-  const ConstraintFn anywhere = [](int32_t, const Vec3& p) { return ConstraintPoint{p, {0, 0, 1}}; };
   ContractionPlan plan;
-  EXPECT_FALSE(plan_edge_contraction(topology, mesh.vertices, roles, pending, anywhere, 0, 1, plan));
+  EXPECT_FALSE(plan_edge_contraction(topology, mesh.vertices, roles, pending, kAnywhere, 0, 1, plan));
   // Without the ear the same contraction is fine.
   const TetMesh plain = pyramid_with_base_centre();
   const TetTopology plain_topology(plain);
   std::vector<VertexRole> plain_roles(plain.vertices.size(), VertexRole::surface);
   plain_roles[5] = VertexRole::fixed;
   EXPECT_TRUE(plan_edge_contraction(plain_topology, plain.vertices, plain_roles, std::vector<uint8_t>(plain.vertices.size(), 0),
-                                    anywhere, 0, 1, plan));
+                                    kAnywhere, 0, 1, plan));
 }
 
 TEST(EdgeContraction, TwoHullFacesAreNeverGluedTogether) {
@@ -263,18 +269,16 @@ TEST(EdgeContraction, TwoHullFacesAreNeverGluedTogether) {
   mesh.tets = {{0, 1, 4, 2}, {0, 4, 2, 3}, {4, 5, 2, 3}, {1, 2, 4, 5}, {1, 2, 3, 5}};
   mesh.tet_region.assign(mesh.tets.size(), 1);
   orient(mesh);
-  const TetTopology topology(mesh);
-  const std::vector<VertexRole> roles(mesh.vertices.size(), VertexRole::surface);
-  const std::vector<uint8_t> pending(mesh.vertices.size(), 0);
-  const ConstraintFn anywhere = [](int32_t, const Vec3& p) { return ConstraintPoint{p, {0, 0, 1}}; };
-  ContractionPlan plan;
-  EXPECT_FALSE(plan_edge_contraction(topology, mesh.vertices, roles, pending, anywhere, 0, 1, plan));
+  EXPECT_FALSE(contracts_on_any_surface(mesh, 0, 1));
   // Without U the same contraction is fine: (1, 2, 3) becomes a hull face of one tet.
   TetMesh without_u = mesh;
   without_u.tets.pop_back();
   without_u.tet_region.pop_back();
   TetTopology without_u_topology(without_u);
-  ASSERT_TRUE(plan_edge_contraction(without_u_topology, without_u.vertices, roles, pending, anywhere, 0, 1, plan));
+  const std::vector<VertexRole> roles(without_u.vertices.size(), VertexRole::surface);
+  const std::vector<uint8_t> pending(without_u.vertices.size(), 0);
+  ContractionPlan plan;
+  ASSERT_TRUE(plan_edge_contraction(without_u_topology, without_u.vertices, roles, pending, kAnywhere, 0, 1, plan));
   const TetMesh out = contract(without_u, without_u_topology, plan);
   expect_valid_without(out, 0);
   EXPECT_EQ(out.tets.size(), 3u);
