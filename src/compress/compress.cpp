@@ -386,16 +386,25 @@ double Compression::altitude_springs() {
     const std::size_t t0 = p * phase_tets_, t1 = std::min(nt_, t0 + phase_tets_);
     ratio = std::min(ratio, phase_altitude_springs(t0, t1));
     const auto first = static_cast<std::size_t>(phase_start_[p]);
+    // Into locals and through raw pointers (no reload of the vectors after each store): the
+    // same additions in the same order, so the same bits.
+    const Vec3* const corner_f = corner_f_.data();
+    const double* const tet_minh = tet_minh_.data();
     parallel_each(static_cast<std::size_t>(phase_start_[p + 1]) - first, [&](std::size_t k) {
       const auto i = static_cast<std::size_t>(phase_vertices_[first + k]);
       if (fixed_[i]) return;
+      const int64_t end = vt.end(i);
       int64_t s = vt.begin(i) + added_[i];
-      for (; s < vt.end(i); ++s) {
+      Vec3 force = force_[i];
+      double minh = minh_[i];
+      for (; s < end; ++s) {
         const auto corner = static_cast<std::size_t>(vt.item[static_cast<std::size_t>(s)]);
         if ((corner >> 2) >= t1) break;
-        force_[i] += corner_f_[corner - 4 * t0];
-        minh_[i] = std::min(minh_[i], tet_minh_[(corner >> 2) - t0]);
+        force += corner_f[corner - 4 * t0];
+        minh = std::min(minh, tet_minh[(corner >> 2) - t0]);
       }
+      force_[i] = force;
+      minh_[i] = minh;
       added_[i] = static_cast<int32_t>(s - vt.begin(i));
     });
   }
