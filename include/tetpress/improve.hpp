@@ -128,6 +128,13 @@ struct ImproveParams {
   // boxes_sphere -l 12 22.69 -> 24.82 degrees, -l 11 21.06 -> 23.11, saltdome -l 14 23.18 -> 24.09.
   bool contraction = true;
   int contraction_rounds = 6;
+  // A round stops trying once it has tried contraction_probe_tries tets (worst first) and
+  // fewer than contraction_min_success of its tries have contracted an edge. No round of spot,
+  // fandisk, homer, cow, beast, ogre (-l 13..15), saltdome, boxes_sphere or cgal_complex comes
+  // near (the same meshes); a plate 1 x 1 x 0.01 at -l 10 (polish: 93K tets at 28.0..28.5
+  // degrees, 0.5 ms a try): 67K tries -> 768, the stage 50 s -> 4 s, the same 28.49 / 123.86.
+  int64_t contraction_probe_tries = 256;
+  double contraction_min_success = 0.02;
   double contraction_below_deg = 25.0;  // tetpress: the target for one region (MeshOptions)
   // The polish (when above target_quality_deg): after the last resort, the rounds and the last
   // resort again with this target (and contraction below it), pending vertices placed only
@@ -185,6 +192,7 @@ struct ImproveStats {
   int64_t flips_23 = 0;
   std::array<int64_t, 2> edge_splits{};  // vertices inserted on interior / surface edges
   int64_t edge_contractions = 0;          // vertices merged into a neighbour (contraction)
+  int64_t contraction_attempts = 0;       // worklist tets tried for a contraction
   int64_t relabelled = 0;  // tets with constrained corners given a neighbour's label to be flipped
   int64_t flip_attempts = 0;        // worklist tets tried
   int64_t smoothing_moves = 0;      // accepted ascent steps and centroid moves

@@ -84,6 +84,8 @@ void check_inputs(const TetMesh& mesh, const ImproveConstraints& c, const Improv
   if (p.max_rounds < 0 || p.stall_rounds < 1 || !(p.stall_quality_deg >= 0.0) || p.smoothing_iterations < 0 || p.line_search_steps < 0 || p.max_ring < 3 || p.max_ring > 15 ||
       p.last_rounds < 0 || p.flips_first_rounds < 0 || p.flip_chunk < 0)
     throw InvalidInput("improve: rounds, iterations, steps and flip_chunk must be >= 0 and max_ring in [3, 15]");
+  if (p.contraction_probe_tries < 0 || !(p.contraction_min_success >= 0.0 && p.contraction_min_success <= 1.0))
+    throw InvalidInput("improve: contraction_probe_tries must be >= 0 and contraction_min_success in [0, 1]");
 }
 
 }  // namespace

@@ -690,12 +690,21 @@ int64_t Schedule::contract_worklist() {
   int64_t contractions = 0;
   if (contraction_tried_.size() < topology_.slot_count())
     grow_to(contraction_tried_, topology_.slot_count(), uint64_t{0});
+  int64_t tries = 0;
   for (const auto& [q0, t] : ranked) {
     if (!topology_.alive(t) || quality_[at(t)] != q0) continue;  // removed or changed by an earlier edit
     if (last_change(t) <= contraction_tried_[at(t)]) continue;  // nothing around it changed since its last try
+    // Worst first: where the tries so far have rarely contracted, the better tets left will not
+    // do better (a plate one tet thick, polish: 93K tets at 28.0..28.5 degrees, 10K tries and
+    // 0.5 ms each per round, 40 then 3, 2, 1 contractions).
+    if (tries >= params_.contraction_probe_tries &&
+        static_cast<double>(contractions) < params_.contraction_min_success * static_cast<double>(tries))
+      break;
     contraction_tried_[at(t)] = clock_;
+    ++tries;
     if (try_contraction(t)) ++contractions;
   }
+  stats_.contraction_attempts += tries;
   ++clock_;
   return contractions;
 }

@@ -192,6 +192,7 @@ nlohmann::json improve_json(const PipelineStats& stats) {
           {"vertices_inserted", s.edge_splits[0] + s.edge_splits[1]},
           {"vertices_inserted_on_surfaces", s.edge_splits[1]},
           {"edge_contractions", s.edge_contractions},
+          {"contraction_attempts", s.contraction_attempts},
           {"flip_attempts", s.flip_attempts},
           {"smoothing_moves", s.smoothing_moves},
           {"vertices_smoothed", s.vertices_smoothed},

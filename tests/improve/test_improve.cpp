@@ -284,6 +284,33 @@ TEST(Improve, PolishRaisesTheWorstTet) {
   }
 }
 
+// The last resort tries contraction worst first and gives up on a round once its tries have
+// rarely contracted (ImproveParams::contraction_probe_tries, contraction_min_success). On a
+// regular Kuhn box below an unreachable target every try is undone: without the rule each
+// round tries every tet; with it a round stops after the probe, and the mesh is as good.
+TEST(Improve, ContractionRoundsStopWhereTriesRarelyContract) {
+  const TetMesh start = kuhn_box(5, 5, 5, 0.0, 1);  // Kuhn tets: q = 45 degrees
+  ImproveParams every;
+  every.target_quality_deg = 50.0;
+  every.contraction_below_deg = 50.0;
+  every.contraction_probe_tries = std::numeric_limits<int64_t>::max();
+  ImproveParams probed = every;
+  probed.contraction_probe_tries = 16;
+  probed.contraction_min_success = 0.5;
+  TetMesh a = start, b = start;
+  const ImproveResult ra = improve_mesh(a, box_constraints(a), every);
+  const ImproveResult rb = improve_mesh(b, box_constraints(b), probed);
+  expect_valid(b);
+  EXPECT_EQ(ra.stats.edge_contractions, 0);
+  EXPECT_EQ(rb.stats.edge_contractions, 0);
+  // A round stops at its probe unless all its tries so far contracted (here 16 per round).
+  EXPECT_GT(rb.stats.contraction_attempts, 0);
+  EXPECT_LE(rb.stats.contraction_attempts, rb.stats.rounds * 16);
+  EXPECT_GT(ra.stats.contraction_attempts, 10 * rb.stats.contraction_attempts);
+  EXPECT_EQ(b.vertices, a.vertices);
+  EXPECT_EQ(summarize_quality(b).min_dihedral_deg, summarize_quality(a).min_dihedral_deg);
+}
+
 TEST(Improve, RejectsBadInput) {
   TetMesh mesh = kuhn_box(2, 2, 2, 0.1, 1);
   ImproveConstraints wrong_size;
@@ -298,6 +325,9 @@ TEST(Improve, RejectsBadInput) {
   ImproveParams bad_polish;
   bad_polish.polish_target_deg = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(improve_mesh(mesh, {}, bad_polish), InvalidInput);
+  ImproveParams bad_success;
+  bad_success.contraction_min_success = 1.5;
+  EXPECT_THROW(improve_mesh(mesh, {}, bad_success), InvalidInput);
   ImproveParams negative_chunk;
   negative_chunk.flip_chunk = -1;
   EXPECT_THROW(improve_mesh(mesh, {}, negative_chunk), InvalidInput);
