@@ -685,9 +685,13 @@ class PipelineRun {
       }
       dmesh = build_dmesh(std::move(result_.mesh), signed_distance, params);  // the grid is done with
     }
+    // Not a failure of the method: the model is too thin for the asked resolution everywhere
+    // (a 10 x 0.1 x 0.1 box of 12 triangles at -l 10: finest edge 0.31). Bad usage (exit 2).
     if (dmesh.mesh.tets.empty())
-      throw MeshingFailed(fmt::format("no grid vertex is enveloped by the model at level {}: refine (-l or -e)",
-                                      stats_.max_level));
+      throw InvalidInput(fmt::format("{}: no grid vertex is enveloped by the model at level {} (finest edge {:.4g}): "
+                                     "the model is too thin for it; refine (-l {} or finer, or a smaller -e)",
+                                     model_.source.empty() ? std::string("the model") : model_.source,
+                                     stats_.max_level, stats_.finest_edge_length, stats_.max_level + 1));
     stats_.dmesh = dmesh.stats;
     report(progress_, stage_name("dmesh"), 1.0);
     spdlog::info("dmesh: {} tets, {} enveloped and {} marked vertices, {} passes", dmesh.stats.tets,

@@ -157,5 +157,19 @@ TEST(BadInput, PatchManifestWithTheSameRegionOnBothSides) {
                       R"({"regions": {"1": "a"}, "patches": [{"file": "tet.off", "regions": [1, 1]}]})");
 }
 
+// A resolution at which the model is too thin for any grid vertex to be enveloped: a box of
+// 12 triangles, 10 x 0.1 x 0.1 (finest edge 0.31 at level 10). A usage error that names the
+// file and a level that would do; no output file. (From -l 11 on it is meshed.)
+TEST(BadInput, ModelTooThinForTheLevel) {
+  const ScratchDir dir("bad");
+  const auto path = dir.write("needle.obj",
+                              "v 0 0 0\nv 10 0 0\nv 0 0.1 0\nv 10 0.1 0\nv 0 0 0.1\nv 10 0 0.1\nv 0 0.1 0.1\n"
+                              "v 10 0.1 0.1\nf 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\nf 3 7 8\n"
+                              "f 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n");
+  const auto out = dir.file("needle.msh");
+  expect_refused({path.string(), "-l", "10", "-q", "-o", out.string()}, path.string(), "-l 11 or finer");
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace
 }  // namespace tetpress::testing
