@@ -174,24 +174,22 @@ bool plan_edge_contraction(const TetTopology& topology, const std::vector<Vec3>&
     plan.labels.push_back(topology.label(t));
   }
 
-  // A moved hull face that is already a face of a tet of kept's that stays: the two tets
-  // would share it with the hull on both sides, a crack in the hull that the topology cannot
-  // hold (cow -e 1% with a slightly different compression met one, and a later contraction
-  // found a cavity face uncovered). The link check below does not see it: the two link
-  // triangles meet at one edge like neighbours.
+  // The link of `kept` afterwards: the faces opposite it in its tets that stay and in the new
+  // ones. Refused where a moved hull face (it holds `kept`) is already a face of a tet of
+  // kept's that stays: the two tets would share it with the hull on both sides, a crack the
+  // topology cannot hold (cow -e 1% with a slightly different compression met one, and a
+  // later contraction found a cavity face uncovered). The link does not show it: the two
+  // link triangles meet at one edge like neighbours.
+  std::vector<Face> link;
   for (const int32_t t : kept_star) {
     const Tet& s = topology.tet(t);
     if (contains(s, gone)) continue;
-    for (int i = 0; i < 4; ++i)
-      if (std::find(plan.new_hull.begin(), plan.new_hull.end(), face_of(s, i)) != plan.new_hull.end()) return false;
-  }
-
-  // The link of `kept` afterwards: the faces opposite it in its tets that stay and in the new ones.
-  std::vector<Face> link;
-  for (const int32_t t : kept_star) {
-    if (contains(topology.tet(t), gone)) continue;
-    const Tet& s = topology.tet(t);
-    link.push_back(face_of(s, static_cast<int>(std::find(s.begin(), s.end(), kept) - s.begin())));
+    const int opposite_kept = static_cast<int>(std::find(s.begin(), s.end(), kept) - s.begin());
+    for (int i = 0; i < 4 && !plan.new_hull.empty(); ++i)
+      if (i != opposite_kept &&
+          std::find(plan.new_hull.begin(), plan.new_hull.end(), face_of(s, i)) != plan.new_hull.end())
+        return false;
+    link.push_back(face_of(s, opposite_kept));
   }
   for (const Tet& s : plan.added)
     link.push_back(face_of(s, static_cast<int>(std::find(s.begin(), s.end(), kept) - s.begin())));
