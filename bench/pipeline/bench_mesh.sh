@@ -13,7 +13,8 @@
 # the result (its fidelity measure, which the peers do not do); both are printed.
 # Peers: TetGen from Debian's tetgen (-pq1.414/10 -a VOLUME), Gmsh from python3-gmsh through
 # gmsh_hxt.py (surface remeshed at HXT_SIZE, Mesh.Algorithm3D = 10, all cores); their quality
-# from ../shared/tools/tetquality.
+# from ../shared/tools/tetquality. A peer that fails on a surface (Gmsh's reparametrisation
+# refuses some) gets a "failed" row with its exit status and last message, and the run goes on.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="$root/build"
@@ -53,6 +54,19 @@ print(f"{name:<24} {size:<6} {tets:>9} {s.get('grid', 0):>6.2f} {s.get('dmesh', 
       f"{s.get('compress', 0):>6.2f} {s.get('improve', 0):>6.2f} {wall:>7.2f} {ev:>6.2f} {tets / (wall - ev):>8.0f} "
       f"{rss_kb / 1024:>7.0f} {rss_kb * 1024 / tets:>6.0f} {q['min_dihedral_deg']:>6.2f} {q['max_dihedral_deg']:>7.2f}")
 PY
+}
+
+# run_peer MESHER MODEL COMMAND...: runs one peer, timed, its output in $work/peer.log; on failure
+# prints a "failed" row naming the exit status and the peer's last message and returns 1.
+run_peer() {
+  local who="$1" name="$2" status=0
+  shift 2
+  /usr/bin/time -f '%e %M' -o "$work/time" "$@" > "$work/peer.log" 2>&1 || status=$?
+  if [ "$status" -ne 0 ]; then
+    printf '%-8s %-24s failed (exit %d): %s\n' "$who" "$name" "$status" \
+      "$(grep -v '^Command exited' "$work/peer.log" | grep -v '^[[:space:]]*$' | tail -n 1 | cut -c1-100)"
+    return 1
+  fi
 }
 
 # peer_row MESHER MODEL MESH WALL RSS_KB: one row from tetquality's figures.
@@ -100,15 +114,17 @@ with open(sys.argv[2], "w") as out:
     for p in v: out.write(" ".join(p) + "\n")
     for p in f: out.write(f"{len(p)} " + " ".join(map(str, p)) + "\n")
 PY
-      /usr/bin/time -f '%e %M' -o "$work/time" tetgen -pq1.414/10 -a"$tetgen_volume" -Q "$work/surface.off" > /dev/null
-      read -r wall rss_kb < "$work/time"
-      peer_row TetGen "$name" "$work/surface.1.ele" "$wall" "$rss_kb"
+      if run_peer TetGen "$name" tetgen -pq1.414/10 -a"$tetgen_volume" -Q "$work/surface.off"; then
+        read -r wall rss_kb < "$work/time"
+        peer_row TetGen "$name" "$work/surface.1.ele" "$wall" "$rss_kb"
+      fi
       rm -f "$work"/surface.1.*
     fi
     if "$python" -c "import gmsh" 2> /dev/null; then
-      /usr/bin/time -f '%e %M' -o "$work/time" "$python" "$root/bench/pipeline/gmsh_hxt.py" "$model" "$hxt_size" "$work/hxt.msh" 10
-      read -r wall rss_kb < "$work/time"
-      peer_row HXT "$name" "$work/hxt.msh" "$wall" "$rss_kb"
+      if run_peer HXT "$name" "$python" "$root/bench/pipeline/gmsh_hxt.py" "$model" "$hxt_size" "$work/hxt.msh" 10; then
+        read -r wall rss_kb < "$work/time"
+        peer_row HXT "$name" "$work/hxt.msh" "$wall" "$rss_kb"
+      fi
       rm -f "$work/hxt.msh"
     fi
   done
