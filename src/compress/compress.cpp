@@ -134,11 +134,15 @@ struct MarkedState {
   std::vector<Vec3> pending_closest;
 };
 
-// The particle system and its step loop; each step is a sequence of named passes.
+// The particle system and its step loop; each step is a sequence of named passes. It runs on
+// the vertices renumbered (see compress_to_boundary): original[i] is vertex i's number in the
+// caller's mesh, and every sum over a vertex's edges or over the marked vertices goes in the
+// order of those numbers, so the bits do not depend on the renumbering.
 class Compression {
  public:
-  Compression(const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level,
-              const std::vector<int32_t>* levels, const BoundaryQueryFn& boundary, const CompressParams& params);
+  Compression(std::vector<Vec3> positions, const std::vector<Tet>& tets, const std::vector<int32_t>& tet_region,
+              const std::vector<uint8_t>& marked, int max_level, const std::vector<int32_t>* levels,
+              const BoundaryQueryFn& boundary, const CompressParams& params, const std::vector<int32_t>& original);
   CompressResult run(const std::function<void(int, int, int, int)>& progress);
   int steps_left() const;  // the estimate of compress_to_boundary's progress
 
@@ -169,6 +173,7 @@ class Compression {
   const std::vector<Tet>& tets_;
   const BoundaryQueryFn& boundary_;
   const CompressParams& params_;
+  const std::vector<int32_t>& original_;
   const std::size_t n_, nt_;
   const MeshTopology topo_;
   const std::size_t phase_tets_;  // CompressParams::altitude_phase_tets
@@ -201,17 +206,19 @@ class Compression {
   int32_t stamp_ = 0;  // one per fixed-point round (all reset before it would wrap)
 };
 
-Compression::Compression(const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level,
+Compression::Compression(std::vector<Vec3> positions, const std::vector<Tet>& tets,
+                         const std::vector<int32_t>& tet_region, const std::vector<uint8_t>& marked, int max_level,
                          const std::vector<int32_t>* levels, const BoundaryQueryFn& boundary,
-                         const CompressParams& params)
-    : tets_(mesh.tets),
+                         const CompressParams& params, const std::vector<int32_t>& original)
+    : tets_(tets),
       boundary_(boundary),
       params_(params),
-      n_(mesh.vertices.size()),
-      nt_(mesh.tets.size()),
-      topo_(build_topology(n_, mesh.tets, mesh.tet_region)),
+      original_(original),
+      n_(positions.size()),
+      nt_(tets.size()),
+      topo_(build_topology(n_, tets, tet_region, original)),
       phase_tets_(params.altitude_phase_tets),
-      x_(mesh.vertices) {
+      x_(std::move(positions)) {
   rest_state();
   masses(max_level, levels);
   init_marked(marked);
@@ -721,8 +728,16 @@ CompressResult Compression::summary(int steps, double min_ratio) {
     const auto i = static_cast<std::size_t>(ms_.vertex[m]);
     if (!arrived_[i]) left[m] = std::abs(boundary_(static_cast<int32_t>(i), x_[i]).signed_distance);
   });
+  // The marked vertices in the caller's order, for the sum.
+  std::vector<int32_t> in_order(nm);
+  for (std::size_t m = 0; m < nm; ++m) in_order[m] = static_cast<int32_t>(m);
+  std::sort(in_order.begin(), in_order.end(), [&](int32_t a, int32_t b) {
+    return original_[static_cast<std::size_t>(ms_.vertex[static_cast<std::size_t>(a)])] <
+           original_[static_cast<std::size_t>(ms_.vertex[static_cast<std::size_t>(b)])];
+  });
   double sum_left = 0.0;
-  for (std::size_t m = 0; m < nm; ++m) {
+  for (const int32_t marked_index : in_order) {
+    const auto m = static_cast<std::size_t>(marked_index);
     const auto i = static_cast<std::size_t>(ms_.vertex[m]);
     if (arrived_[i]) continue;
     result.max_distance_left = std::max(result.max_distance_left, left[m]);
@@ -749,8 +764,54 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
   check_params(params);
   const std::vector<int32_t>* levels = find_levels(mesh);
   check_input(mesh, marked, max_level, boundary, levels);
-  Compression compression(mesh, marked, max_level, levels, boundary, params);
-  return compression.run(progress);
+  // The step loop runs on the vertices numbered in the order the tets first use them: a run of
+  // tets then touches a run of vertices, and the per-vertex arrays are walked with far fewer
+  // cache misses than in the caller's numbering (spot -e 0.5%, 2 cores: 2.12 -> 1.86 s; the
+  // gather of the altitude forces did not scale with threads before). The same bits.
+  const std::size_t n = mesh.vertices.size();
+  std::vector<int32_t> renumbered(n, -1), original;
+  original.reserve(n);
+  for (const Tet& tet : mesh.tets) {
+    for (const int32_t v : tet) {
+      int32_t& slot = renumbered[static_cast<std::size_t>(v)];
+      if (slot < 0) {
+        slot = static_cast<int32_t>(original.size());
+        original.push_back(v);
+      }
+    }
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    if (renumbered[v] < 0) {
+      renumbered[v] = static_cast<int32_t>(original.size());
+      original.push_back(static_cast<int32_t>(v));
+    }
+  }
+  std::vector<Tet> tets(mesh.tets.size());
+  parallel_each(tets.size(), [&](std::size_t t) {
+    for (std::size_t k = 0; k < 4; ++k) tets[t][k] = renumbered[static_cast<std::size_t>(mesh.tets[t][k])];
+  });
+  std::vector<Vec3> positions(n);
+  std::vector<uint8_t> renumbered_marked(n);
+  parallel_each(n, [&](std::size_t i) {
+    positions[i] = mesh.vertices[static_cast<std::size_t>(original[i])];
+    renumbered_marked[i] = marked[static_cast<std::size_t>(original[i])];
+  });
+  const BoundaryQueryFn renumbered_boundary = [&](int32_t v, const Vec3& p) {
+    return boundary(original[static_cast<std::size_t>(v)], p);
+  };
+  CompressResult result = Compression(std::move(positions), tets, mesh.tet_region, renumbered_marked, max_level,
+                                      levels, renumbered_boundary, params, original)
+                              .run(progress);
+  // Back to the caller's numbering.
+  const auto back = [&](auto& per_vertex) {
+    auto copy = per_vertex;
+    parallel_each(n, [&](std::size_t i) { per_vertex[static_cast<std::size_t>(original[i])] = copy[i]; });
+  };
+  back(result.positions);
+  back(result.arrived);
+  back(result.halted_at_end);
+  back(result.on_hull);
+  return result;
 }
 
 }  // namespace tetpress

@@ -57,7 +57,8 @@ bool tet_has(const Tet& t, int32_t v) {
 
 }  // namespace
 
-MeshTopology build_topology(std::size_t n, const std::vector<Tet>& tets, const std::vector<int32_t>& labels) {
+MeshTopology build_topology(std::size_t n, const std::vector<Tet>& tets, const std::vector<int32_t>& labels,
+                            const std::vector<int32_t>& edge_order) {
   const auto label_of = [&](std::size_t t) { return labels.empty() ? 1 : labels[t]; };
   MeshTopology topo;
   topo.vertex_tets = vertex_tet_csr(n, tets);
@@ -107,6 +108,27 @@ MeshTopology build_topology(std::size_t n, const std::vector<Tet>& tets, const s
             static_cast<int32_t>(e * 2 + static_cast<std::size_t>(end));
       }
     }
+  }
+  // By increasing edge index, a vertex's edges come by increasing number of the other end
+  // (first those from lower numbers, then its own); in another order only when asked.
+  if (!edge_order.empty()) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        const auto other_order = [&](int32_t item) {
+          const auto& e = topo.edges[static_cast<std::size_t>(item >> 1)];
+          return edge_order[static_cast<std::size_t>(e[(item & 1) == 0 ? 1 : 0])];
+        };
+        int32_t* first = ve.item.data() + ve.start[i];
+        int32_t* last = ve.item.data() + ve.start[i + 1];
+        for (int32_t* k = first + 1; k < last; ++k) {  // a few dozen items: insertion sort
+          const int32_t item = *k;
+          const int32_t key = other_order(item);
+          int32_t* j = k;
+          for (; j > first && other_order(*(j - 1)) > key; --j) *j = *(j - 1);
+          *j = item;
+        }
+      }
+    });
   }
 
   // Surface faces: a face is shared iff another tet of the star of its first vertex holds

@@ -20,7 +20,9 @@ struct Csr {
 struct MeshTopology {
   Csr vertex_tets;  // item = tet * 4 + local index, per vertex in increasing tet order
   std::vector<std::array<int32_t, 2>> edges;  // (a, b), a < b, sorted
-  Csr vertex_edges;  // item = edge * 2 + (0 if the vertex is edges[e][0], 1 otherwise)
+  // item = edge * 2 + (0 if the vertex is edges[e][0], 1 otherwise); per vertex by increasing
+  // number (or edge_order, see build_topology) of the edge's other end.
+  Csr vertex_edges;
   // Surface faces: every face with one tet (label pair {0, its label}) and every face between
   // tets of different labels a < b (once, from the tet labelled b), oriented out of the tet
   // with the larger label; sorted by (tet, k).
@@ -30,9 +32,11 @@ struct MeshTopology {
 };
 
 // tets must index vertices in [0, vertex_count); labels: one per tet (all >= 1), or empty
-// (every tet labelled 1).
+// (every tet labelled 1). edge_order: one distinct value per vertex, or empty; each vertex's
+// edges then come by increasing edge_order of their other end (the order of the vertex numbers
+// edge_order gives, for a mesh renumbered from those).
 MeshTopology build_topology(std::size_t vertex_count, const std::vector<Tet>& tets,
-                            const std::vector<int32_t>& labels = {});
+                            const std::vector<int32_t>& labels = {}, const std::vector<int32_t>& edge_order = {});
 
 // The face of a positive tet opposite local vertex k, oriented outward.
 inline std::array<int32_t, 3> outward_face(const Tet& t, int k) {

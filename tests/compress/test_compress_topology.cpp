@@ -42,6 +42,22 @@ TEST(CompressTopology, TwoTetsByHand) {
   EXPECT_EQ(build_topology(5, two_tets()).boundary_faces.size(), 6u);
 }
 
+// edge_order: each vertex's edges by increasing edge_order of the other end (the compression
+// renumbers its vertices and sums a vertex's edge forces in the caller's order of them).
+TEST(CompressTopology, EdgeOrderSortsEachVertexsEdges) {
+  const std::vector<int32_t> reverse{4, 3, 2, 1, 0};
+  const MeshTopology topo = build_topology(5, two_tets(), {1, 2}, reverse);
+  EXPECT_EQ(topo.edges, build_topology(5, two_tets(), {1, 2}).edges);
+  // Vertex 2: its other ends 4, 3, 1, 0 by edge_order 0, 1, 3, 4: (2,4) = 7 and (2,3) = 6 as the
+  // first end, (1,2) = 3 and (0,2) = 1 as the second.
+  const std::vector<int32_t> of_2(topo.vertex_edges.item.begin() + topo.vertex_edges.begin(2),
+                                  topo.vertex_edges.item.begin() + topo.vertex_edges.end(2));
+  EXPECT_EQ(of_2, (std::vector<int32_t>{2 * 7, 2 * 6, 2 * 3 + 1, 2 * 1 + 1}));
+  // The identity order is the default one.
+  const MeshTopology same = build_topology(5, two_tets(), {1, 2}, {0, 1, 2, 3, 4});
+  EXPECT_EQ(same.vertex_edges.item, build_topology(5, two_tets(), {1, 2}).vertex_edges.item);
+}
+
 // n^3 cubes of 6 Kuhn tets each, labelled by the half of the box they lie in.
 void kuhn_box(int n, std::vector<Tet>& tets, std::vector<int32_t>& labels) {
   const auto id = [&](int i, int j, int k) { return static_cast<int32_t>((i * (n + 1) + j) * (n + 1) + k); };
