@@ -319,7 +319,7 @@ void Compression::init_marked(const std::vector<uint8_t>& marked) {
   slot_.assign(n_, -1);
   for (std::size_t i = 0; i < n_; ++i) {
     if (!marked[i]) continue;
-    if (fixed_[i]) throw InvalidInput(fmt::format("compress: marked vertex {} is in no tet", i));
+    if (fixed_[i]) throw InvalidInput(fmt::format("compress: marked vertex {} is in no tet", original_[i]));
     slot_[i] = static_cast<int32_t>(ms_.vertex.size());
     ms_.vertex.push_back(static_cast<int32_t>(i));
   }
@@ -756,6 +756,25 @@ CompressResult Compression::summary(int steps, double min_ratio) {
   return result;
 }
 
+// The vertices in the order the tets first use them (those of no tet last, in their order):
+// the old number of each new one; renumbered: the new number of each old one.
+std::vector<int32_t> first_use_numbering(const std::vector<Tet>& tets, std::size_t vertex_count,
+                                         std::vector<int32_t>& renumbered) {
+  renumbered.assign(vertex_count, -1);
+  std::vector<int32_t> original;
+  original.reserve(vertex_count);
+  const auto take = [&](int32_t v) {
+    int32_t& slot = renumbered[static_cast<std::size_t>(v)];
+    if (slot >= 0) return;
+    slot = static_cast<int32_t>(original.size());
+    original.push_back(v);
+  };
+  for (const Tet& tet : tets)
+    for (const int32_t v : tet) take(v);
+  for (std::size_t v = 0; v < vertex_count; ++v) take(static_cast<int32_t>(v));
+  return original;
+}
+
 }  // namespace
 
 CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8_t>& marked, int max_level,
@@ -766,26 +785,11 @@ CompressResult compress_to_boundary(const TetMesh& mesh, const std::vector<uint8
   check_input(mesh, marked, max_level, boundary, levels);
   // The step loop runs on the vertices numbered in the order the tets first use them: a run of
   // tets then touches a run of vertices, and the per-vertex arrays are walked with far fewer
-  // cache misses than in the caller's numbering (spot -e 0.5%, 2 cores: 2.12 -> 1.86 s; the
+  // cache misses than in the caller's numbering (spot -e 0.5%, 2 cores: 2.12 -> 1.92 s; the
   // gather of the altitude forces did not scale with threads before). The same bits.
   const std::size_t n = mesh.vertices.size();
-  std::vector<int32_t> renumbered(n, -1), original;
-  original.reserve(n);
-  for (const Tet& tet : mesh.tets) {
-    for (const int32_t v : tet) {
-      int32_t& slot = renumbered[static_cast<std::size_t>(v)];
-      if (slot < 0) {
-        slot = static_cast<int32_t>(original.size());
-        original.push_back(v);
-      }
-    }
-  }
-  for (std::size_t v = 0; v < n; ++v) {
-    if (renumbered[v] < 0) {
-      renumbered[v] = static_cast<int32_t>(original.size());
-      original.push_back(static_cast<int32_t>(v));
-    }
-  }
+  std::vector<int32_t> renumbered;
+  const std::vector<int32_t> original = first_use_numbering(mesh.tets, n, renumbered);
   std::vector<Tet> tets(mesh.tets.size());
   parallel_each(tets.size(), [&](std::size_t t) {
     for (std::size_t k = 0; k < 4; ++k) tets[t][k] = renumbered[static_cast<std::size_t>(mesh.tets[t][k])];
