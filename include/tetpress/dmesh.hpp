@@ -43,9 +43,9 @@
 // conforming); the midpoint of an edge of kind (a) is forced into E. Each later pass forces one
 // end of every remaining edge of kind (a) and (b) into E (see EnvelopeRule), the deeper end of
 // every collapsing edge and every non-manifold vertex itself. After each pass the settling, E,
-// the d-mesh and the marks are recomputed; the loop ends when nothing is inadequate, or at
-// max_passes when only collapsing edges are left (DMeshStats::collapsing_edges_left). Then the
-// d-mesh boundary is a closed 2-manifold surface.
+// the d-mesh and the marks are recomputed; the loop ends when nothing is inadequate, or from
+// max_passes on when only collapsing edges are left (DMeshStats::collapsing_edges_left). Then
+// the d-mesh boundary is a closed 2-manifold surface.
 //
 // Everything is index based (no per-tet heap object) and runs on oneTBB; the result is the
 // same for any thread count.
@@ -76,8 +76,13 @@ struct DMeshParams {
   // f in (0, 1): every edge from an enveloped vertex lies at least this fraction inside the
   // model (in linear interpolation of phi along the edge). Dimensionless. Paper: 25%.
   double envelope_fraction = 0.25;
-  // Passes (the bisection pass included) before giving up with MeshingFailed.
+  // Passes (the bisection pass included) after which collapsing edges alone are accepted.
   int max_passes = 32;
+  // Passes allowed while inadequacies of kinds (a) to (c) are left (the d-mesh boundary is not
+  // a 2-manifold yet): the loop goes on for them past max_passes, then gives up with
+  // MeshingFailed. Each pass forces more vertices into E, so the chain ends; ogre -l 13
+  // --feature-levels 9 (both flags) needed 64 passes.
+  int validity_passes = 256;
   // Which end of an inadequate edge a later pass puts into E.
   enum class EnvelopeRule {
     smaller_distance,             // the end with the smaller phi (paper §4); ties: lower index
@@ -158,7 +163,7 @@ struct DMesh {
 // enveloped: the grid is too coarse for the model. Deterministic for any thread count.
 // Throws InvalidInput on a bad parameter, a tet index out of range, an int_cell_data array of
 // the wrong size, or a non-finite phi; MeshingFailed when inadequate edges of kind (a) or (b)
-// or vertices of kind (c) remain after max_passes (the message gives the counts left).
+// or vertices of kind (c) remain after validity_passes (the message gives the counts left).
 DMesh build_dmesh(const TetMesh& grid, const SignedDistanceFn& phi, const DMeshParams& params = {});
 // The same, taking the grid's arrays instead of a copy of them (the grid is left empty).
 DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams& params = {});

@@ -227,8 +227,9 @@ DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams
   if (!(params.collapse_ratio >= 0.0 && params.collapse_ratio < 1.0)) {
     throw InvalidInput("dmesh: collapse_ratio must lie in [0, 1), got " + std::to_string(params.collapse_ratio));
   }
-  if (params.max_passes < 0) {
-    throw InvalidInput("dmesh: max_passes must be >= 0, got " + std::to_string(params.max_passes));
+  if (params.max_passes < 0 || params.validity_passes < 0) {
+    throw InvalidInput("dmesh: max_passes and validity_passes must be >= 0, got " + std::to_string(params.max_passes) +
+                       " and " + std::to_string(params.validity_passes));
   }
   if (!phi) throw InvalidInput("dmesh: no signed distance function");
   const double ratio = (1.0 - f) / f;
@@ -251,7 +252,7 @@ DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams
     ev = dmesh_detail::evaluate(mesh, ratio, params.collapse_ratio);
     stats.evaluations.push_back(ev.counts);
     if (ev.adequate()) break;
-    if (pass == params.max_passes) {
+    if (pass >= params.max_passes) {
       // Collapsing edges only: the d-mesh boundary is a closed 2-manifold already, and such an
       // edge costs quality, not validity (one end halts in the compression). Each pass forces
       // the deeper ends in, which can mark others next to them: on a thin part the chain may
@@ -261,6 +262,10 @@ DMesh build_dmesh(TetMesh&& grid, const SignedDistanceFn& phi, const DMeshParams
         stats.collapsing_edges_left = ev.counts.collapsing_edges;
         break;
       }
+    }
+    // Inadequacies (a) to (c) go on being resolved past max_passes: ogre -l 13 --feature-levels
+    // 9 had 17 (a) and 2 (b) left after 32 passes (it failed) and none after 64.
+    if (pass >= std::max(params.max_passes, params.validity_passes)) {
       throw MeshingFailed("dmesh: still inadequate after " + std::to_string(pass) + " passes: " +
                           std::to_string(ev.counts.internal_marked_edges) + " internal edges with both ends marked, " +
                           std::to_string(ev.counts.nonmanifold_edges) + " non-manifold edges, " +

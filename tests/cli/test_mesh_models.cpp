@@ -235,12 +235,15 @@ INSTANTIATE_TEST_SUITE_P(OnePercent, MeshDirty,
 // Larger ones (25-140 s each): `ctest -L slow`. Ogre's inner parts lie up to 5 finest edges
 // inside its solid. Ogre at -l 15 (1.08M tets) ends its d-mesh passes with a collapsing edge
 // left, which failed the run before such edges were accepted at the pass limit (24.66..131.12
-// degrees then).
+// degrees then). Ogre at -l 13 with 9 feature levels (1.38M tets, 65 s) needs 64 d-mesh passes
+// to make its boundary manifold: it failed at the 32-pass limit before validity_passes.
 class MeshDirtyFine : public ::testing::TestWithParam<DirtyCase> {};
 TEST_P(MeshDirtyFine, GiveTheSolidTheyEnclose) { mesh_dirty_and_judge(GetParam()); }
 INSTANTIATE_TEST_SUITE_P(OnePercent, MeshDirtyFine,
                          ::testing::Values(DirtyCase{"beast", "dirty/beast.obj", 1.5}, DirtyCase{"ogre", "dirty/ogre.obj", 5.5},
                                            DirtyCase{"ogre_l15", "dirty/ogre.obj", 5.5, {"-l", "15"}, 131.5},
+                                           DirtyCase{"ogre_l13_features9", "dirty/ogre.obj", 5.5,
+                                                     {"-l", "13", "--feature-levels", "9"}, 131.5},
                                            DirtyCase{"fandisk_holes", "holes:fandisk"}, DirtyCase{"homer_holes", "holes:homer"}),
                          dirty_name);
 

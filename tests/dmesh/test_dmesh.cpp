@@ -139,9 +139,18 @@ TEST(DMeshPasses, NonManifoldEdgeIsRepaired) {
     EXPECT_EQ(last.nonmanifold_edges + last.nonmanifold_vertices + last.internal_marked_edges, 0);
     expect_valid_dmesh(d, false);
   }
-  // With no pass allowed the non-manifold edge is reported.
+  // With no pass allowed past max_passes the non-manifold edge is still resolved (it makes the
+  // d-mesh boundary non-manifold): the passes go on to validity_passes.
+  DMeshParams short_limit;
+  short_limit.max_passes = 0;
+  const DMesh resolved = build_dmesh(m, table_phi(m.vertices, values, 1.0), short_limit);
+  EXPECT_GE(resolved.stats.passes, 2);
+  const auto& resolved_last = resolved.stats.evaluations.back();
+  EXPECT_EQ(resolved_last.nonmanifold_edges + resolved_last.nonmanifold_vertices + resolved_last.internal_marked_edges, 0);
+  // With no pass allowed at all the non-manifold edge is reported.
   DMeshParams none;
   none.max_passes = 0;
+  none.validity_passes = 0;
   try {
     build_dmesh(m, table_phi(m.vertices, values, 1.0), none);
     ADD_FAILURE() << "no throw";
