@@ -157,10 +157,10 @@ void print_summary(const MeshJob& job, const MeshJobLevel& level, const std::fil
   if (level.fitted && level.internal_triangles > 0) {
     const Fidelity& solid = level.solid_fidelity;
     std::cerr << fmt::format(
-        "tetpress: to the solid's surface (the input without the {} triangles inside it): "
-        "Hausdorff {:.4g} ({:.3f}% of the diagonal, {:.2f} x finest edge), mean {:.3g}; the volume "
-        "above is against the sum of the parts' volumes, which overlap\n",
-        with_thousands(level.internal_triangles), solid.hausdorff(),
+        "tetpress: to the solid's surface (the input without the {} triangles inside it, and point by point on "
+        "the {} that cross others): Hausdorff {:.4g} ({:.3f}% of the diagonal, {:.2f} x finest edge), mean {:.3g}; "
+        "the volume above is against the sum of the parts' volumes, which overlap\n",
+        with_thousands(level.internal_triangles), with_thousands(level.pointwise_triangles), solid.hausdorff(),
         100.0 * solid.hausdorff() / solid.diagonal, solid.hausdorff() / stats.finest_edge_length,
         solid.mean_symmetric());
   }

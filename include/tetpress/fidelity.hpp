@@ -30,6 +30,12 @@ struct FidelityParams {
   bool shared_searches = true;
   // The fraction measured, now and then, from the calling thread (empty: not told).
   std::function<void(double fraction)> progress = {};
+  // Input samples left out of input_to_mesh: on the input triangles flagged here (indexed like
+  // the input's triangles; empty: none), a sample counts only where
+  // input_sample_counts(triangle, point) says so (called concurrently). For the solid's surface
+  // of a self-intersecting model: the points of a crossing triangle that lie inside the solid.
+  std::vector<uint8_t> filtered_input = {};
+  std::function<bool(std::size_t triangle, const Vec3& point)> input_sample_counts = {};
 };
 
 struct OneSidedDistance {

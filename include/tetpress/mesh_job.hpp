@@ -42,9 +42,11 @@ struct MeshJobLevel {
   QualitySummary quality;
   FidelityReport fidelity;     // default (zeros) unless measured
   // With triangles inside the winding-number solid (PipelineResult::internal_triangles): the
-  // fidelity against the input without them, the surface the mesh is meant to follow.
+  // fidelity against the input without them, the surface the mesh is meant to follow; on the
+  // triangles that cross others its points count only where they separate inside from outside.
   Fidelity solid_fidelity;
   int64_t internal_triangles = 0;
+  int64_t pointwise_triangles = 0;  // the crossing ones, measured point by point
   LostParts lost;              // measured with the fidelity (zeros unless)
   // boundary_faces(result.mesh), found for the fidelity and kept for the writer (none when
   // the fidelity is not measured).

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,8 @@
 #include "tetpress/tet_mesh.hpp"
 
 namespace tetpress {
+
+class WindingSolid;  // winding_solid.hpp
 
 enum class PipelineStage { grid, dmesh, compress, finish };
 
@@ -171,6 +174,11 @@ struct PipelineResult {
   // self-intersecting model inside others: MeshOptions::winding_solid), so that no mesh face
   // follows it; empty when there is none.
   std::vector<uint8_t> internal_triangles;
+  // With the winding solid: per input triangle, 1 where it crosses another input triangle, so
+  // that parts of it may lie inside the solid and others on its boundary (empty when none
+  // does); and the solid, whose separates() tells them apart point by point.
+  std::vector<uint8_t> crossing_triangles;
+  std::shared_ptr<const WindingSolid> solid;
   PipelineStats stats;
 };
 

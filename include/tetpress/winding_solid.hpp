@@ -62,6 +62,12 @@ class WindingSolid {
   bool inside(const Vec3& p) const;  // w >= 1/2, or within a plate
   double winding_number(const Vec3& p) const;  // of the bounding and internal triangles
   const std::vector<TriangleRole>& roles() const;  // per surface triangle
+  // Per surface triangle: 1 where it crosses another triangle of the surface, so that its role
+  // (read beside its centroid) may not hold all along it.
+  const std::vector<uint8_t>& crossing() const;
+  // The role at a point p of a surface triangle with this unit normal: whether p lies on the
+  // solid's boundary, inside (w >= 1/2) on exactly one side (at p -+ offset normal).
+  bool separates(const Vec3& p, const Vec3& unit_normal, double offset) const;
   WindingSolidStats stats() const;
 
  private:

@@ -71,16 +71,22 @@ std::vector<uint8_t> open_edge_bits(const BoundaryModel& surface) {
   return bits;
 }
 
-// Per bounding triangle (`bounding`, from `surface`'s triangles `from`): 1 when it crosses no
-// triangle of the surface and has no open edge among the bounding ones.
-std::vector<uint8_t> clean_triangles(const BoundaryModel& surface, const BoundaryModel& bounding,
-                                     const std::vector<int32_t>& from) {
+// Per surface triangle: 1 when it crosses another one.
+std::vector<uint8_t> crossing_triangles(const BoundaryModel& surface) {
   std::vector<uint8_t> crossing(surface.triangles.size(), 0);
   const SelfIntersectionReport crossings = count_self_intersections(surface, std::numeric_limits<int>::max());
   for (const auto& [a, b] : crossings.examples) {
     crossing[static_cast<std::size_t>(a)] = 1;
     crossing[static_cast<std::size_t>(b)] = 1;
   }
+  return crossing;
+}
+
+// Per bounding triangle (`bounding`, from `surface`'s triangles `from`): 1 when it crosses no
+// triangle of the surface (`crossing`, per surface triangle) and has no open edge among the
+// bounding ones.
+std::vector<uint8_t> clean_triangles(const std::vector<uint8_t>& crossing, const BoundaryModel& bounding,
+                                     const std::vector<int32_t>& from) {
   const std::vector<uint8_t> open = open_edge_bits(bounding);
   std::vector<uint8_t> clean(from.size(), 0);
   for (std::size_t k = 0; k < from.size(); ++k) clean[k] = open[k] == 0 && !crossing[static_cast<std::size_t>(from[k])];
@@ -122,6 +128,7 @@ std::vector<double> mean_side_winding(const BoundaryModel& surface, const Windin
 struct WindingSolid::Impl {
   WindingSolidParams params;
   std::vector<TriangleRole> roles;
+  std::vector<uint8_t> crossing;  // per surface triangle: it crosses another
   WindingSolidStats stats;
   std::optional<WindingNumbers> winding;     // bounding + internal triangles
   std::optional<BoundaryDistance> bounding;  // the targets
@@ -240,6 +247,7 @@ WindingSolid::WindingSolid(const BoundaryModel& surface, const WindingSolidParam
     if (role == TriangleRole::sheet) sheet.push_back(static_cast<int32_t>(t));
     ++(role == TriangleRole::bounding ? m.stats.bounding : role == TriangleRole::internal ? m.stats.internal : m.stats.sheet);
   }
+  m.crossing = crossing_triangles(surface);
   const std::vector<uint8_t> open = open_edge_bits(surface);
   std::vector<uint8_t> rim_vertex(surface.vertices.size(), 0);
   for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
@@ -258,7 +266,7 @@ WindingSolid::WindingSolid(const BoundaryModel& surface, const WindingSolidParam
     DistanceParams bounding_params;
     bounding_params.winding_numbers = false;
     m.bounding.emplace(bounding, bounding_params);
-    m.clean_triangle = clean_triangles(surface, bounding, m.bounding_triangle);
+    m.clean_triangle = clean_triangles(m.crossing, bounding, m.bounding_triangle);
     m.clean_vertex.assign(surface.vertices.size(), 1);
     for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
       if (m.roles[t] == TriangleRole::bounding) continue;
@@ -388,5 +396,12 @@ double winding_volume(const WindingSolid& solid, const Box3& box, int cells) {
 
 const std::vector<TriangleRole>& WindingSolid::roles() const { return impl_->roles; }
 WindingSolidStats WindingSolid::stats() const { return impl_->stats; }
+
+const std::vector<uint8_t>& WindingSolid::crossing() const { return impl_->crossing; }
+
+bool WindingSolid::separates(const Vec3& p, const Vec3& unit_normal, double offset) const {
+  const Impl& m = *impl_;
+  return m.inside_winding(p + offset * unit_normal) != m.inside_winding(p - offset * unit_normal);
+}
 
 }  // namespace tetpress

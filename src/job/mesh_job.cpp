@@ -14,6 +14,7 @@
 #include "tetpress/distance.hpp"
 #include "tetpress/errors.hpp"
 #include "tetpress/model_json.hpp"
+#include "tetpress/winding_solid.hpp"
 
 namespace tetpress {
 namespace {
@@ -124,6 +125,7 @@ nlohmann::json solid_surface_json(const MeshJobLevel& level, double finest_edge)
   if (level.internal_triangles == 0) return nlohmann::json();
   const Fidelity& f = level.solid_fidelity;
   return {{"internal_triangles_left_out", level.internal_triangles},
+          {"crossing_triangles_pointwise", level.pointwise_triangles},
           {"hausdorff", f.hausdorff()},
           {"hausdorff_rel", f.diagonal > 0 ? f.hausdorff() / f.diagonal : 0.0},
           {"hausdorff_over_finest_edge", f.hausdorff() / finest_edge},
@@ -366,19 +368,41 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
     if (progress) params.progress = [&](double fraction) { progress(stage, share * fraction); };
     level.fidelity = measure_fidelity_report(model_, surface, params);
     if (level.internal_triangles > 0) {
+      // The solid's surface: the triangles not inside it, point by point where a triangle
+      // crosses another (its role may change along it): a point counts where the solid lies on
+      // one side of it only (cow -e 1%: input to mesh 1.04 finest edges with such triangles
+      // taken whole, 0.75 point by point).
+      const std::vector<uint8_t>& crossing = level.result.crossing_triangles;
+      const auto crosses = [&](std::size_t t) { return t < crossing.size() && crossing[t] != 0; };
       BoundaryModel solid_surface = model_;
       solid_surface.triangles.clear();
       solid_surface.triangle_regions.clear();
       solid_surface.triangle_patch.clear();
+      std::vector<uint8_t> filtered;
+      std::vector<std::pair<Vec3, double>> side;  // per filtered triangle: unit normal, offset
       for (std::size_t t = 0; t < model_.triangles.size(); ++t) {
-        if (internal[t] != 0) continue;
-        solid_surface.triangles.push_back(model_.triangles[t]);
+        if (internal[t] != 0 && !crosses(t)) continue;
+        const Triangle& tri = model_.triangles[t];
+        const Vec3& a = model_.vertices[static_cast<std::size_t>(tri[0])];
+        const Vec3& b = model_.vertices[static_cast<std::size_t>(tri[1])];
+        const Vec3& c = model_.vertices[static_cast<std::size_t>(tri[2])];
+        const bool pointwise = crosses(t) && level.result.solid != nullptr;
+        filtered.push_back(pointwise ? 1 : 0);
+        level.pointwise_triangles += pointwise ? 1 : 0;
+        const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
+        side.emplace_back(normalized(triangle_area_vector(a, b, c)), 1e-4 * longest);
+        solid_surface.triangles.push_back(tri);
         solid_surface.triangle_regions.push_back(model_.triangle_regions[t]);
         if (t < model_.triangle_patch.size())
           solid_surface.triangle_patch.push_back(model_.triangle_patch[t]);
       }
-      if (progress) params.progress = [&](double fraction) { progress(stage, 0.5 + 0.5 * fraction); };
-      level.solid_fidelity = measure_fidelity(solid_surface, surface, params);
+      FidelityParams solid_params = params;
+      solid_params.filtered_input = std::move(filtered);
+      solid_params.input_sample_counts = [&](std::size_t t, const Vec3& p) {
+        return level.result.solid->separates(p, side[t].first, side[t].second);
+      };
+      if (progress) solid_params.progress = [&](double fraction) { progress(stage, 0.5 + 0.5 * fraction); };
+      level.solid_fidelity = measure_fidelity(solid_surface, surface, solid_params);
     }
     level.lost = find_lost_parts(model_, level.result.mesh, level.result.stats.finest_edge_length);
     if (level.lost.lost > 0)

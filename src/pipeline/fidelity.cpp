@@ -15,6 +15,7 @@
 #include <tbb/parallel_for.h>
 
 #include "tetpress/distance.hpp"
+#include "tetpress/errors.hpp"
 #include "tetpress/quality.hpp"
 
 namespace tetpress {
@@ -243,13 +244,21 @@ SamplePlan sample_plan(const Vec3& a, const Vec3& b, const Vec3& c, double spaci
   return plan;
 }
 
-// Distances from the samples of one triangle, as its plan says.
+// Distances from the samples of one triangle, as its plan says (over those that count).
 struct TriangleSamples {
   double max_all = 0.0;
   double mean_all = 0.0;
   double max_own = 0.0;
   double mean_own = 0.0;
-  int64_t count = 0;
+  int64_t count = 0;  // the samples that count
+  int64_t total = 0;  // all of them
+};
+
+// Whether a sample of a source triangle counts (SampleFilter::counts), on the flagged ones.
+struct SampleFilter {
+  const std::vector<uint8_t>* flagged = nullptr;
+  const std::function<bool(std::size_t triangle, const Vec3& point)>* counts = nullptr;
+  bool applies(std::size_t t) const { return flagged != nullptr && t < flagged->size() && (*flagged)[t] != 0; }
 };
 
 // A triangle's sample points in the plan's order, each with its block: the points of a block
@@ -298,18 +307,23 @@ void sample_points(const Vec3& a, const Vec3& b, const Vec3& c, const SamplePlan
 struct SampleScratch {
   SamplePoints points;
   std::vector<TwoDistances> distances;
+  std::vector<uint8_t> counted;
   NearTriangles near;
 };
 
 // The distances of one triangle's samples, as its plan says: measured block by block (each
 // block's near set once), then taken in the plan's order (the same sums in the same order).
+// `counts` (or null: all do) tells which samples count; the others are not measured.
 TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const SamplePlan& plan,
                                 const Target& target, int32_t pair, const PairKey& key,
-                                SampleScratch& scratch) {
+                                const std::function<bool(const Vec3&)>* counts, SampleScratch& scratch) {
   sample_points(a, b, c, plan, scratch.points);
   const std::vector<Vec3>& points = scratch.points.points;
   const auto& by_block = scratch.points.by_block;
   scratch.distances.resize(points.size());
+  scratch.counted.assign(points.size(), 1);
+  if (counts != nullptr)
+    for (std::size_t i = 0; i < points.size(); ++i) scratch.counted[i] = (*counts)(points[i]) ? 1 : 0;
   for (std::size_t first = 0; first < by_block.size();) {
     std::size_t last = first;
     Vec3 sum;
@@ -319,25 +333,32 @@ TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, con
     double reach = 0.0;
     for (std::size_t k = first; k < last; ++k)
       reach = std::max(reach, norm(points[static_cast<std::size_t>(by_block[k].second)] - centroid));
-    target.prepare(centroid, reach, scratch.near);
+    bool any = false;
+    for (std::size_t k = first; k < last; ++k) any = any || scratch.counted[static_cast<std::size_t>(by_block[k].second)];
+    if (any) target.prepare(centroid, reach, scratch.near);
     for (std::size_t k = first; k < last; ++k) {
       const auto i = static_cast<std::size_t>(by_block[k].second);
-      scratch.distances[i] = target.distances(points[i], pair, key, scratch.near);
+      if (scratch.counted[i]) scratch.distances[i] = target.distances(points[i], pair, key, scratch.near);
     }
     first = last;
   }
   TriangleSamples samples;
   double sum_all = 0.0;
   double sum_own = 0.0;
-  for (const TwoDistances& d : scratch.distances) {
+  for (std::size_t i = 0; i < scratch.distances.size(); ++i) {
+    ++samples.total;
+    if (!scratch.counted[i]) continue;
+    const TwoDistances& d = scratch.distances[i];
     samples.max_all = std::max(samples.max_all, d.all);
     samples.max_own = std::max(samples.max_own, d.own);
     sum_all += d.all;
     sum_own += d.own;
     ++samples.count;
   }
-  samples.mean_all = sum_all / static_cast<double>(samples.count);
-  samples.mean_own = sum_own / static_cast<double>(samples.count);
+  if (samples.count > 0) {
+    samples.mean_all = sum_all / static_cast<double>(samples.count);
+    samples.mean_own = sum_own / static_cast<double>(samples.count);
+  }
   return samples;
 }
 
@@ -356,9 +377,12 @@ struct OneSidedResult {
 // times the initial sample count for each of the two maxima.
 // `done(fraction)` (from the calling thread) after each sixteenth of the first pass (to 0.8),
 // after each refinement round, and at the end (1).
+// `filter`: the samples that count on its flagged triangles (the triangle's mean is then over
+// them, weighted by its area times the share that counts).
 OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<PairKey>& pairs,
                                 const Target& target, double spacing, double tolerance,
-                                double refinement_budget, const std::function<void(double)>& done) {
+                                double refinement_budget, const SampleFilter& filter,
+                                const std::function<void(double)>& done) {
   const std::size_t count = source.triangles.size();
   const std::size_t npairs = pairs.size();
   std::vector<int32_t> pair_of(count);
@@ -375,8 +399,13 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
   tbb::enumerable_thread_specific<SampleScratch> scratch;
   const auto measure = [&](std::size_t t) {
     const int32_t pair = pair_of[t];
-    samples[t] = sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), plans[t], target, pair,
-                                 pairs[static_cast<std::size_t>(pair)], scratch.local());
+    const auto run = [&](const std::function<bool(const Vec3&)>* counts) {
+      samples[t] = sample_triangle(corner(t, 0), corner(t, 1), corner(t, 2), plans[t], target, pair,
+                                   pairs[static_cast<std::size_t>(pair)], counts, scratch.local());
+    };
+    if (!filter.applies(t)) return run(nullptr);
+    const std::function<bool(const Vec3&)> counts = [&](const Vec3& p) { return (*filter.counts)(t, p); };
+    run(&counts);
   };
   constexpr std::size_t kPieces = 16;
   for (std::size_t piece = 0; piece < kPieces; ++piece) {
@@ -455,10 +484,15 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
     const auto pair = static_cast<std::size_t>(pair_of[t]);
     result.all.samples += samples[t].count;
     result.per_pair[pair].samples += samples[t].count;
-    weighted += area[t] * samples[t].mean_all;
-    total_area += area[t];
-    weighted_own[pair] += area[t] * samples[t].mean_own;
-    area_own[pair] += area[t];
+    // The share of the triangle that counts (all of it, 1 exactly, but where filtered).
+    const double counted_area =
+        samples[t].count == samples[t].total
+            ? area[t]
+            : area[t] * static_cast<double>(samples[t].count) / static_cast<double>(samples[t].total);
+    weighted += counted_area * samples[t].mean_all;
+    total_area += counted_area;
+    weighted_own[pair] += counted_area * samples[t].mean_own;
+    area_own[pair] += counted_area;
   }
   result.all.max = max_all;
   result.all.mean = total_area > 0.0 ? weighted / total_area : 0.0;
@@ -522,13 +556,20 @@ FidelityReport measure_fidelity_report(const BoundaryModel& input, const Boundar
   const Target to_input(input, pairs, params.shared_searches);
   const Target to_mesh(surface, pairs, params.shared_searches);
   const OneSidedResult mesh_to_input =
-      sample_distances(surface, pairs, to_input, spacing, tolerance, params.refinement_budget, [&](double f) {
-        if (params.progress) params.progress(0.5 * f);
-      });
+      sample_distances(surface, pairs, to_input, spacing, tolerance, params.refinement_budget, SampleFilter{},
+                       [&](double f) {
+                         if (params.progress) params.progress(0.5 * f);
+                       });
+  SampleFilter input_filter;
+  if (!params.filtered_input.empty()) {
+    if (!params.input_sample_counts) throw InvalidInput("fidelity: filtered_input without input_sample_counts");
+    input_filter = {&params.filtered_input, &params.input_sample_counts};
+  }
   const OneSidedResult input_to_mesh =
-      sample_distances(input, pairs, to_mesh, spacing, tolerance, params.refinement_budget, [&](double f) {
-        if (params.progress) params.progress(0.5 + 0.5 * f);
-      });
+      sample_distances(input, pairs, to_mesh, spacing, tolerance, params.refinement_budget, input_filter,
+                       [&](double f) {
+                         if (params.progress) params.progress(0.5 + 0.5 * f);
+                       });
   report.global.mesh_to_input = mesh_to_input.all;
   report.global.input_to_mesh = input_to_mesh.all;
   for (std::size_t k = 0; k < pairs.size(); ++k) {

@@ -627,14 +627,23 @@ class PipelineRun {
     WindingSolidParams params;
     params.sheet_half_thickness = options_.sheet_half_thickness_edges * stats_.finest_edge_length;
     params.gradient_step = 0.25 * stats_.finest_edge_length;
-    solid_.reset();
-    solid_.emplace(hull_, params);
+    solid_ = std::make_shared<const WindingSolid>(hull_, params);
+    result_.solid = solid_;
     const WindingSolidStats s = solid_->stats();
     stats_.solid_internal_triangles = s.internal;
     stats_.solid_sheet_triangles = s.sheet;
+    // The solid's per-triangle facts, per input triangle: hull_ holds the input triangles that
+    // face the exterior, in their order.
     result_.internal_triangles.clear();
+    result_.crossing_triangles.clear();
+    const std::vector<uint8_t>& crossing = solid_->crossing();
+    if (std::find(crossing.begin(), crossing.end(), uint8_t{1}) != crossing.end()) {
+      result_.crossing_triangles.assign(model_.triangles.size(), 0);
+      std::size_t k = 0;
+      for (std::size_t t = 0; t < model_.triangles.size() && k < crossing.size(); ++t)
+        if (faces_exterior(model_.triangle_regions[t])) result_.crossing_triangles[t] = crossing[k++];
+    }
     if (s.internal > 0) {
-      // hull_ holds the input triangles that face the exterior, in their order.
       const std::vector<TriangleRole>& roles = solid_->roles();
       result_.internal_triangles.assign(model_.triangles.size(), 0);
       std::size_t k = 0;
@@ -1054,7 +1063,7 @@ class PipelineRun {
   BoundaryModel hull_;
   const BoundaryDistance* hull_distance_ = nullptr;  // own_hull_distance_, or distance_ when the same
   std::optional<BoundaryDistance> own_hull_distance_;
-  std::optional<WindingSolid> solid_;  // MeshOptions::winding_solid
+  std::shared_ptr<const WindingSolid> solid_;  // MeshOptions::winding_solid
   std::optional<RegionTargets> targets_;
 };
 

@@ -176,6 +176,8 @@ TEST(MeshCommand, SelfIntersectingUnionIsMeasuredAgainstTheSolidsSurface) {
   const nlohmann::json& solid = report["fidelity"]["solid_surface"];
   ASSERT_TRUE(solid.is_object());
   EXPECT_EQ(solid["internal_triangles_left_out"].get<int64_t>(), internal);
+  // The triangles across the circle where the spheres meet are measured point by point.
+  EXPECT_GT(solid["crossing_triangles_pointwise"].get<int64_t>(), 0);
   // The inner caps lie up to about 0.5 inside the union; the surface of the solid is followed.
   EXPECT_GT(report["fidelity"]["input_to_mesh"]["max"].get<double>(), 0.3);
   EXPECT_LT(solid["input_to_mesh"]["max"].get<double>(), 2.0 * edge);

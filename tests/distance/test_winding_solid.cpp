@@ -203,6 +203,28 @@ TEST(WindingSolid, OverlappingSpheresGiveTheirUnion) {
   const SolidTarget lens = solid.target({0.0, 0.0, 0.0});
   // The circle where the spheres meet, up to the triangles across it (kept whole: edge ~0.13).
   EXPECT_NEAR(lens.signed_distance, -std::sqrt(0.75), 0.06);
+  // The triangles across that circle cross the other sphere's; point by point, a point of one
+  // sphere separates inside from outside only outside the other ball.
+  int crossing = 0;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    const Triangle& tri = m.triangles[t];
+    const Vec3 c = (m.vertices[tri[0]] + m.vertices[tri[1]] + m.vertices[tri[2]]) / 3.0;
+    const double to_other = norm(c - Vec3{c.x > 0 ? -0.5 : 0.5, 0, 0});
+    if (solid.crossing()[t] != 0) {
+      ++crossing;
+      EXPECT_NEAR(to_other, 1.0, 0.15) << t;
+    }
+    const Vec3 n = normalized(triangle_area_vector(m.vertices[tri[0]], m.vertices[tri[1]], m.vertices[tri[2]]));
+    if (to_other < 0.95) {
+      EXPECT_FALSE(solid.separates(c, n, 1e-4)) << t;
+    }
+    if (to_other > 1.05) {
+      EXPECT_TRUE(solid.separates(c, n, 1e-4)) << t;
+      EXPECT_TRUE(solid.separates(c, -1.0 * n, 1e-4)) << t;  // either way round
+    }
+  }
+  EXPECT_GT(crossing, 48);  // two rings of triangles at least
+  EXPECT_LT(crossing, static_cast<int>(m.triangles.size()) / 4);
 }
 
 // The hole of HoleGetsACapNotItsRim is one loop about as long as its circle; the ball's volume

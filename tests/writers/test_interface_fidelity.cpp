@@ -9,6 +9,7 @@
 #include <random>
 #include <thread>
 
+#include "tetpress/errors.hpp"
 #include "tetpress/fidelity.hpp"
 #include "tetpress/quality.hpp"
 #include "writers/fixtures.hpp"
@@ -309,6 +310,47 @@ TEST(InterfaceFidelity, PairsOnOneSideOnlyAreCountedAndInfinite) {
   EXPECT_EQ(empty.global.hausdorff(), 0.0);
   EXPECT_EQ(empty.pairs.size(), 3u);
   for (const PairFidelity& pair : empty.pairs) EXPECT_FALSE(pair.measured());
+}
+
+// The input's samples that do not count are left out of input -> mesh: the box's own faces lie
+// on the mesh boundary (the box), and a wall inside it at x = 1.5 lies up to 0.5 from it; with
+// only the wall's points below z = 0.25 counting, up to 0.25.
+TEST(InterfaceFidelity, FilteredInputSamplesAreLeftOut) {
+  const BoundaryModel box = two_boxes(false);
+  BoundaryModel input = box;
+  add_rectangle(input, {1.5, 0, 0}, {0, 2, 0}, {0, 0, 2}, RegionPair{1, 0});
+  const TetMesh mesh = test::kuhn_grid(2);
+  const Fidelity all = measure_fidelity(input, mesh, kParams);
+  EXPECT_NEAR(all.input_to_mesh.max, 0.5, 1e-9);
+  // Flags without a filter on any triangle of theirs change nothing, to the bit.
+  FidelityParams none = kParams;
+  none.filtered_input.assign(input.triangles.size(), 0);
+  none.input_sample_counts = [](std::size_t, const Vec3&) { return false; };
+  const Fidelity same = measure_fidelity(input, mesh, none);
+  EXPECT_EQ(same.input_to_mesh.max, all.input_to_mesh.max);
+  EXPECT_EQ(same.input_to_mesh.mean, all.input_to_mesh.mean);
+  EXPECT_EQ(same.input_to_mesh.samples, all.input_to_mesh.samples);
+  // The wall's two triangles (the last ones) filtered: below z = 0.25 only.
+  FidelityParams low = none;
+  low.filtered_input[input.triangles.size() - 1] = 1;
+  low.filtered_input[input.triangles.size() - 2] = 1;
+  low.input_sample_counts = [&](std::size_t t, const Vec3& p) {
+    EXPECT_GE(t, input.triangles.size() - 2);
+    return p.z < 0.25;
+  };
+  const Fidelity filtered = measure_fidelity(input, mesh, low);
+  EXPECT_LE(filtered.input_to_mesh.max, 0.25);
+  EXPECT_GT(filtered.input_to_mesh.max, 0.2);
+  EXPECT_LT(filtered.input_to_mesh.samples, all.input_to_mesh.samples);
+  EXPECT_LT(filtered.input_to_mesh.mean, all.input_to_mesh.mean);
+  EXPECT_EQ(filtered.mesh_to_input.max, all.mesh_to_input.max);  // the other direction as before
+  // None of the wall counting: the box fits.
+  low.input_sample_counts = [](std::size_t, const Vec3&) { return false; };
+  EXPECT_LT(measure_fidelity(input, mesh, low).input_to_mesh.max, 1e-12);
+  // Flags without a filter are an error.
+  FidelityParams unset = kParams;
+  unset.filtered_input.assign(input.triangles.size(), 1);
+  EXPECT_THROW(measure_fidelity(input, mesh, unset), InvalidInput);
 }
 
 TEST(RegionQuality, PerRegionFiguresAreThoseOfItsTets) {
