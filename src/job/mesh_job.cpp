@@ -381,12 +381,12 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
       std::vector<uint8_t> filtered;
       std::vector<std::pair<Vec3, double>> side;  // per filtered triangle: unit normal, offset
       for (std::size_t t = 0; t < model_.triangles.size(); ++t) {
-        if (internal[t] != 0 && !crosses(t)) continue;
+        const bool pointwise = crosses(t) && level.result.solid != nullptr;
+        if (internal[t] != 0 && !pointwise) continue;
         const Triangle& tri = model_.triangles[t];
         const Vec3& a = model_.vertices[static_cast<std::size_t>(tri[0])];
         const Vec3& b = model_.vertices[static_cast<std::size_t>(tri[1])];
         const Vec3& c = model_.vertices[static_cast<std::size_t>(tri[2])];
-        const bool pointwise = crosses(t) && level.result.solid != nullptr;
         filtered.push_back(pointwise ? 1 : 0);
         level.pointwise_triangles += pointwise ? 1 : 0;
         const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
