@@ -379,27 +379,26 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
       solid_surface.triangle_regions.clear();
       solid_surface.triangle_patch.clear();
       std::vector<uint8_t> filtered;
-      std::vector<std::pair<Vec3, double>> side;  // per filtered triangle: unit normal, offset
       for (std::size_t t = 0; t < model_.triangles.size(); ++t) {
         const bool pointwise = crosses(t) && level.result.solid != nullptr;
         if (internal[t] != 0 && !pointwise) continue;
-        const Triangle& tri = model_.triangles[t];
-        const Vec3& a = model_.vertices[static_cast<std::size_t>(tri[0])];
-        const Vec3& b = model_.vertices[static_cast<std::size_t>(tri[1])];
-        const Vec3& c = model_.vertices[static_cast<std::size_t>(tri[2])];
         filtered.push_back(pointwise ? 1 : 0);
         level.pointwise_triangles += pointwise ? 1 : 0;
-        const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
-        side.emplace_back(normalized(triangle_area_vector(a, b, c)), 1e-4 * longest);
-        solid_surface.triangles.push_back(tri);
+        solid_surface.triangles.push_back(model_.triangles[t]);
         solid_surface.triangle_regions.push_back(model_.triangle_regions[t]);
         if (t < model_.triangle_patch.size())
           solid_surface.triangle_patch.push_back(model_.triangle_patch[t]);
       }
       FidelityParams solid_params = params;
       solid_params.filtered_input = std::move(filtered);
+      // The two sides of a point: along the triangle's normal, 1e-4 of its longest edge off.
       solid_params.input_sample_counts = [&](std::size_t t, const Vec3& p) {
-        return level.result.solid->separates(p, side[t].first, side[t].second);
+        const Triangle& tri = solid_surface.triangles[t];
+        const Vec3& a = solid_surface.vertices[static_cast<std::size_t>(tri[0])];
+        const Vec3& b = solid_surface.vertices[static_cast<std::size_t>(tri[1])];
+        const Vec3& c = solid_surface.vertices[static_cast<std::size_t>(tri[2])];
+        const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
+        return level.result.solid->separates(p, normalized(triangle_area_vector(a, b, c)), 1e-4 * longest);
       };
       if (progress) solid_params.progress = [&](double fraction) { progress(stage, 0.5 + 0.5 * fraction); };
       level.solid_fidelity = measure_fidelity(solid_surface, surface, solid_params);

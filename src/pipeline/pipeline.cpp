@@ -632,24 +632,23 @@ class PipelineRun {
     const WindingSolidStats s = solid_->stats();
     stats_.solid_internal_triangles = s.internal;
     stats_.solid_sheet_triangles = s.sheet;
-    // The solid's per-triangle facts, per input triangle: hull_ holds the input triangles that
-    // face the exterior, in their order.
-    result_.internal_triangles.clear();
-    result_.crossing_triangles.clear();
+    // The solid's per-triangle facts, per input triangle (0 where it is not the hull's): hull_
+    // holds the input triangles that face the exterior, in their order.
+    const auto per_input_triangle = [&](const auto& per_hull, const auto& flag) {
+      std::vector<uint8_t> out(model_.triangles.size(), 0);
+      std::size_t k = 0;
+      for (std::size_t t = 0; t < model_.triangles.size() && k < per_hull.size(); ++t)
+        if (faces_exterior(model_.triangle_regions[t])) out[t] = flag(per_hull[k++]) ? 1 : 0;
+      return out;
+    };
     const std::vector<uint8_t>& crossing = solid_->crossing();
-    if (std::find(crossing.begin(), crossing.end(), uint8_t{1}) != crossing.end()) {
-      result_.crossing_triangles.assign(model_.triangles.size(), 0);
-      std::size_t k = 0;
-      for (std::size_t t = 0; t < model_.triangles.size() && k < crossing.size(); ++t)
-        if (faces_exterior(model_.triangle_regions[t])) result_.crossing_triangles[t] = crossing[k++];
-    }
+    result_.crossing_triangles.clear();
+    if (std::find(crossing.begin(), crossing.end(), uint8_t{1}) != crossing.end())
+      result_.crossing_triangles = per_input_triangle(crossing, [](uint8_t c) { return c != 0; });
+    result_.internal_triangles.clear();
     if (s.internal > 0) {
-      const std::vector<TriangleRole>& roles = solid_->roles();
-      result_.internal_triangles.assign(model_.triangles.size(), 0);
-      std::size_t k = 0;
-      for (std::size_t t = 0; t < model_.triangles.size() && k < roles.size(); ++t)
-        if (faces_exterior(model_.triangle_regions[t]))
-          result_.internal_triangles[t] = roles[k++] == TriangleRole::internal ? 1 : 0;
+      result_.internal_triangles =
+          per_input_triangle(solid_->roles(), [](TriangleRole role) { return role == TriangleRole::internal; });
       spdlog::warn("{}: {} triangles lie inside the solid that the winding numbers give (self-intersections): they "
                    "are not meshed as boundary",
                    model_.source, s.internal);
