@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "tetpress/boundary_model.hpp"
@@ -11,6 +12,8 @@
 #include "tetpress/tet_mesh.hpp"
 
 namespace tetpress {
+
+class WindingSolid;  // winding_solid.hpp
 
 struct FidelityParams {
   // Sample spacing on each triangle (barycentric grid, sub-edge <= spacing), as a fraction of
@@ -36,6 +39,9 @@ struct FidelityParams {
   // of a self-intersecting model: the points of a crossing triangle that lie inside the solid.
   std::vector<uint8_t> filtered_input = {};
   std::function<bool(std::size_t triangle, const Vec3& point)> input_sample_counts = {};
+  // The input triangles with a (counted) sample farther than this from the mesh boundary are
+  // listed in Fidelity::far_input_triangles (infinity: none listed).
+  double far_input_distance = std::numeric_limits<double>::infinity();
 };
 
 struct OneSidedDistance {
@@ -48,6 +54,9 @@ struct Fidelity {
   double diagonal = 0.0;       // reference bbox diagonal
   OneSidedDistance mesh_to_input;
   OneSidedDistance input_to_mesh;
+  // Increasing indices of the input triangles with a sample farther than
+  // FidelityParams::far_input_distance from the mesh boundary.
+  std::vector<int32_t> far_input_triangles;
   double hausdorff() const { return mesh_to_input.max > input_to_mesh.max ? mesh_to_input.max : input_to_mesh.max; }
   double mean_symmetric() const { return 0.5 * (mesh_to_input.mean + input_to_mesh.mean); }
 };
@@ -99,5 +108,17 @@ FidelityReport measure_fidelity_report(const BoundaryModel& input, const TetMesh
                                        const FidelityParams& params = {});
 FidelityReport measure_fidelity_report(const BoundaryModel& input, const BoundaryModel& surface,
                                        const FidelityParams& params = {});
+
+// The fidelity against the surface of the solid a winding-number run meshed: the input without
+// its triangles `internal` (1: inside the solid; indexed like the input's triangles), point by
+// point on those `crossing` others (their role may change along them: a sample counts where the
+// solid lies on one side of it only, WindingSolid::separates, 1e-4 of the triangle's longest edge
+// off along its normal). Without a solid, crossing triangles that are internal are left out
+// whole. far_input_triangles are the input's indices; `pointwise` (if given) gets how many
+// triangles were measured point by point. params.filtered_input / input_sample_counts are set here.
+Fidelity measure_solid_surface_fidelity(const BoundaryModel& input, const std::vector<uint8_t>& internal,
+                                        const std::vector<uint8_t>& crossing, const WindingSolid* solid,
+                                        const BoundaryModel& surface, FidelityParams params,
+                                        int64_t* pointwise = nullptr);
 
 }  // namespace tetpress

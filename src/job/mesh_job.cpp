@@ -369,39 +369,13 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
     level.fidelity = measure_fidelity_report(model_, surface, params);
     if (level.internal_triangles > 0) {
       // The solid's surface: the triangles not inside it, point by point where a triangle
-      // crosses another (its role may change along it): a point counts where the solid lies on
-      // one side of it only (cow -e 1%: input to mesh 1.04 finest edges with such triangles
-      // taken whole, 0.75 point by point).
-      const std::vector<uint8_t>& crossing = level.result.crossing_triangles;
-      const auto crosses = [&](std::size_t t) { return t < crossing.size() && crossing[t] != 0; };
-      BoundaryModel solid_surface = model_;
-      solid_surface.triangles.clear();
-      solid_surface.triangle_regions.clear();
-      solid_surface.triangle_patch.clear();
-      std::vector<uint8_t> filtered;
-      for (std::size_t t = 0; t < model_.triangles.size(); ++t) {
-        const bool pointwise = crosses(t) && level.result.solid != nullptr;
-        if (internal[t] != 0 && !pointwise) continue;
-        filtered.push_back(pointwise ? 1 : 0);
-        level.pointwise_triangles += pointwise ? 1 : 0;
-        solid_surface.triangles.push_back(model_.triangles[t]);
-        solid_surface.triangle_regions.push_back(model_.triangle_regions[t]);
-        if (t < model_.triangle_patch.size())
-          solid_surface.triangle_patch.push_back(model_.triangle_patch[t]);
-      }
+      // crosses another (its role may change along it): cow -e 1%: input to mesh 1.04 finest
+      // edges with such triangles taken whole, 0.75 point by point.
       FidelityParams solid_params = params;
-      solid_params.filtered_input = std::move(filtered);
-      // The two sides of a point: along the triangle's normal, 1e-4 of its longest edge off.
-      solid_params.input_sample_counts = [&](std::size_t t, const Vec3& p) {
-        const Triangle& tri = solid_surface.triangles[t];
-        const Vec3& a = solid_surface.vertices[static_cast<std::size_t>(tri[0])];
-        const Vec3& b = solid_surface.vertices[static_cast<std::size_t>(tri[1])];
-        const Vec3& c = solid_surface.vertices[static_cast<std::size_t>(tri[2])];
-        const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
-        return level.result.solid->separates(p, normalized(triangle_area_vector(a, b, c)), 1e-4 * longest);
-      };
       if (progress) solid_params.progress = [&](double fraction) { progress(stage, 0.5 + 0.5 * fraction); };
-      level.solid_fidelity = measure_fidelity(solid_surface, surface, solid_params);
+      level.solid_fidelity =
+          measure_solid_surface_fidelity(model_, internal, level.result.crossing_triangles, level.result.solid.get(),
+                                         surface, solid_params, &level.pointwise_triangles);
     }
     level.lost = find_lost_parts(model_, level.result.mesh, level.result.stats.finest_edge_length);
     if (level.lost.lost > 0)

@@ -17,6 +17,7 @@
 #include "tetpress/distance.hpp"
 #include "tetpress/errors.hpp"
 #include "tetpress/quality.hpp"
+#include "tetpress/winding_solid.hpp"
 
 namespace tetpress {
 namespace {
@@ -367,6 +368,7 @@ TriangleSamples sample_triangle(const Vec3& a, const Vec3& b, const Vec3& c, con
 struct OneSidedResult {
   OneSidedDistance all;
   std::vector<OneSidedDistance> per_pair;  // indexed like the pairs; +inf where unmeasured
+  std::vector<int32_t> far;                // the triangles with a sample farther than `far_distance`
 };
 
 // Samples every triangle of `source` on a barycentric grid (sub-edge <= spacing) and measures
@@ -381,7 +383,7 @@ struct OneSidedResult {
 // them, weighted by its area times the share that counts).
 OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<PairKey>& pairs,
                                 const Target& target, double spacing, double tolerance,
-                                double refinement_budget, const SampleFilter& filter,
+                                double refinement_budget, const SampleFilter& filter, double far_distance,
                                 const std::function<void(double)>& done) {
   const std::size_t count = source.triangles.size();
   const std::size_t npairs = pairs.size();
@@ -493,6 +495,7 @@ OneSidedResult sample_distances(const BoundaryModel& source, const std::vector<P
     total_area += counted_area;
     weighted_own[pair] += counted_area * samples[t].mean_own;
     area_own[pair] += counted_area;
+    if (samples[t].count > 0 && samples[t].max_all > far_distance) result.far.push_back(static_cast<int32_t>(t));
   }
   result.all.max = max_all;
   result.all.mean = total_area > 0.0 ? weighted / total_area : 0.0;
@@ -556,7 +559,7 @@ FidelityReport measure_fidelity_report(const BoundaryModel& input, const Boundar
   const Target to_input(input, pairs, params.shared_searches);
   const Target to_mesh(surface, pairs, params.shared_searches);
   const OneSidedResult mesh_to_input =
-      sample_distances(surface, pairs, to_input, spacing, tolerance, params.refinement_budget, SampleFilter{},
+      sample_distances(surface, pairs, to_input, spacing, tolerance, params.refinement_budget, SampleFilter{}, kInf,
                        [&](double f) {
                          if (params.progress) params.progress(0.5 * f);
                        });
@@ -567,11 +570,12 @@ FidelityReport measure_fidelity_report(const BoundaryModel& input, const Boundar
   }
   const OneSidedResult input_to_mesh =
       sample_distances(input, pairs, to_mesh, spacing, tolerance, params.refinement_budget, input_filter,
-                       [&](double f) {
+                       params.far_input_distance, [&](double f) {
                          if (params.progress) params.progress(0.5 + 0.5 * f);
                        });
   report.global.mesh_to_input = mesh_to_input.all;
   report.global.input_to_mesh = input_to_mesh.all;
+  report.global.far_input_triangles = input_to_mesh.far;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     PairFidelity& pair = report.pairs[k];
     if (!pair.measured()) continue;
@@ -579,6 +583,44 @@ FidelityReport measure_fidelity_report(const BoundaryModel& input, const Boundar
     pair.input_to_mesh = input_to_mesh.per_pair[k];
   }
   return report;
+}
+
+Fidelity measure_solid_surface_fidelity(const BoundaryModel& input, const std::vector<uint8_t>& internal,
+                                        const std::vector<uint8_t>& crossing, const WindingSolid* solid,
+                                        const BoundaryModel& surface, FidelityParams params, int64_t* pointwise) {
+  const auto crosses = [&](std::size_t t) { return t < crossing.size() && crossing[t] != 0; };
+  const auto inside = [&](std::size_t t) { return t < internal.size() && internal[t] != 0; };
+  BoundaryModel solid_surface = input;
+  solid_surface.triangles.clear();
+  solid_surface.triangle_regions.clear();
+  solid_surface.triangle_patch.clear();
+  std::vector<int32_t> input_index;  // per triangle of solid_surface
+  std::vector<uint8_t> filtered;
+  int64_t pointwise_count = 0;
+  for (std::size_t t = 0; t < input.triangles.size(); ++t) {
+    const bool by_points = crosses(t) && solid != nullptr;
+    if (inside(t) && !by_points) continue;
+    filtered.push_back(by_points ? 1 : 0);
+    pointwise_count += by_points ? 1 : 0;
+    input_index.push_back(static_cast<int32_t>(t));
+    solid_surface.triangles.push_back(input.triangles[t]);
+    solid_surface.triangle_regions.push_back(input.triangle_regions[t]);
+    if (t < input.triangle_patch.size()) solid_surface.triangle_patch.push_back(input.triangle_patch[t]);
+  }
+  if (pointwise != nullptr) *pointwise = pointwise_count;
+  params.filtered_input = std::move(filtered);
+  // The two sides of a point: along the triangle's normal, 1e-4 of its longest edge off.
+  params.input_sample_counts = [&](std::size_t t, const Vec3& p) {
+    const Triangle& tri = solid_surface.triangles[t];
+    const Vec3& a = solid_surface.vertices[static_cast<std::size_t>(tri[0])];
+    const Vec3& b = solid_surface.vertices[static_cast<std::size_t>(tri[1])];
+    const Vec3& c = solid_surface.vertices[static_cast<std::size_t>(tri[2])];
+    const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
+    return solid->separates(p, normalized(triangle_area_vector(a, b, c)), 1e-4 * longest);
+  };
+  Fidelity fidelity = measure_fidelity(solid_surface, surface, params);
+  for (int32_t& t : fidelity.far_input_triangles) t = input_index[static_cast<std::size_t>(t)];
+  return fidelity;
 }
 
 Fidelity measure_fidelity(const BoundaryModel& input, const TetMesh& mesh, const FidelityParams& params) {

@@ -353,6 +353,28 @@ TEST(InterfaceFidelity, FilteredInputSamplesAreLeftOut) {
   EXPECT_THROW(measure_fidelity(input, mesh, unset), InvalidInput);
 }
 
+// The input triangles farther than FidelityParams::far_input_distance from the mesh boundary:
+// the wall inside the box (up to 0.5 from it) is, the box's own faces (on it) are not; a
+// filter that leaves out the wall's far points takes it off the list.
+TEST(InterfaceFidelity, FarInputTrianglesAreListed) {
+  const BoundaryModel box = two_boxes(false);
+  BoundaryModel input = box;
+  add_rectangle(input, {1.5, 0, 0}, {0, 2, 0}, {0, 0, 2}, RegionPair{1, 0});
+  const TetMesh mesh = test::kuhn_grid(2);
+  const auto wall_first = static_cast<int32_t>(input.triangles.size() - 2);
+  EXPECT_TRUE(measure_fidelity(input, mesh, kParams).far_input_triangles.empty());  // by default none
+  FidelityParams far = kParams;
+  far.far_input_distance = 0.4;
+  EXPECT_EQ(measure_fidelity(input, mesh, far).far_input_triangles, (std::vector<int32_t>{wall_first, wall_first + 1}));
+  far.far_input_distance = 0.51;  // the wall's farthest points lie at 0.5
+  EXPECT_TRUE(measure_fidelity(input, mesh, far).far_input_triangles.empty());
+  far.far_input_distance = 0.2;
+  far.filtered_input.assign(input.triangles.size(), 0);
+  far.filtered_input[static_cast<std::size_t>(wall_first)] = 1;
+  far.input_sample_counts = [](std::size_t, const Vec3& p) { return p.z < 0.1; };
+  EXPECT_EQ(measure_fidelity(input, mesh, far).far_input_triangles, (std::vector<int32_t>{wall_first + 1}));
+}
+
 TEST(RegionQuality, PerRegionFiguresAreThoseOfItsTets) {
   TetMesh mesh = test::kuhn_grid(4, 0.15, 7);
   const QualitySummary summary = summarize_quality(mesh);
