@@ -168,6 +168,9 @@ struct WindingSolid::Impl {
     if (std::abs(coarse - 0.5) > kCoarseMargin) return coarse > 0.5;
     return w(p) >= 0.5;
   }
+  // By central differences. At the coarse beta instead, ogre -l 14 focused on its thin voids
+  // (1.15M tets) took 67 s instead of 117, but homer with 3 holes of 4% -e 1% fell from 28.19
+  // to 27.24 degrees, the own torus-and-ball -l 12 from 26.08 to 25.54.
   Vec3 gradient(const Vec3& p) const {
     const double h = params.gradient_step;
     Vec3 g;
@@ -183,8 +186,10 @@ struct WindingSolid::Impl {
   // level set Newton's steps shrink it, so the level set is out of reach from here (a step
   // crossed the input surface, where w jumps by 1, or the field is too flat). The point before
   // that step is taken when it is within 1e-3, as after the last step. On ogre -e 1% 72% of
-  // the searches failed, most after all 8 steps (63 evaluations of w each): 3.9 s of CPU.
-  std::optional<std::pair<Vec3, Vec3>> onto_level_set(const Vec3& p, double max_step) const {
+  // the searches failed, most after all 8 steps (63 evaluations of w each): 3.9 s of CPU. A
+  // step that takes the search farther than `reach` from p ends it too (the caller takes no
+  // point that far).
+  std::optional<std::pair<Vec3, Vec3>> onto_level_set(const Vec3& p, double max_step, double reach) const {
     Vec3 q = p, previous_q;
     Vec3 previous_g;
     double previous_f = std::numeric_limits<double>::infinity();
@@ -205,6 +210,7 @@ struct WindingSolid::Impl {
       const double len = norm(step);
       if (len > max_step) step = (max_step / len) * step;
       q -= step;
+      if (squared_norm(q - p) > reach * reach) return std::nullopt;
     }
     return std::abs(w(q) - 0.5) < 1e-3 ? std::optional(std::pair{q, -1.0 * normalized(gradient(q))}) : std::nullopt;
   }
@@ -342,7 +348,9 @@ SolidTarget WindingSolid::Impl::target(const Vec3& p, bool side) const {
       const double sign = inside ? -1.0 : 1.0;
       best = {sign * r.distance, r.closest, m.bounding_normal[k], false};
       if (m.params.gradient_step > 0.0 && m.on_rim(k, r.feature)) {
-        if (const auto cap = m.onto_level_set(p, std::max(r.distance, m.params.gradient_step))) {
+        // Only a cap point nearer than the bounding one is taken: a search that wanders
+        // twice as far is given up.
+        if (const auto cap = m.onto_level_set(p, std::max(r.distance, m.params.gradient_step), 2.0 * r.distance)) {
           const double d = norm(cap->first - p);
           if (d < r.distance) best = {sign * d, cap->first, cap->second, true};
         }
