@@ -142,6 +142,8 @@ MeshJobOptions job_options(const py::dict& options) {
       job.coarse_cell = value.cast<double>();
     } else if (key == "feature_levels") {
       job.feature_levels = value.cast<int>();
+    } else if (key == "focus_levels") {
+      job.focus_levels = value.cast<int>();
     } else if (key == "stop_after") {
       job.stop_after = value.cast<std::string>();
     } else if (key == "allow_open") {

@@ -27,6 +27,7 @@ struct MeshCommandOptions {
   std::vector<std::string> region_edges;  // "REGION=LENGTH", REGION an id or a name
   double coarse_cell = 0.0;
   int feature_levels = 6;
+  int focus_levels = 3;
   std::string stop_after = "finish";  // grid | dmesh | compress | finish
   std::string msh_version = "4.1";
   bool binary = false;

@@ -61,6 +61,10 @@ int main(int argc, char** argv) {
   app.add_option("--feature-levels", mesh.feature_levels,
                  "Extra bisection levels allowed where the model is thinner than the finest edge (0: off)")
       ->check(CLI::Range(0, 12));
+  app.add_option("--focus-levels", mesh.focus_levels,
+                 "Open or self-intersecting models: where the solid's surface ends up farther than a finest edge "
+                 "from the mesh, mesh again with this many more feature levels near it (0: off)")
+      ->check(CLI::Range(0, 12));
   app.add_option("--report", mesh.report, "Write the JSON report to this file");
   app.add_option("--picture", mesh.picture,
                  "Draw the mesh to this .png or .svg: a cut view coloured by region (or by min dihedral for one "

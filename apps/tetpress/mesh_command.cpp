@@ -214,6 +214,7 @@ int run_mesh(const MeshCommandOptions& options) {
   job_options.region_edges = options.region_edges;
   job_options.coarse_cell = options.coarse_cell;
   job_options.feature_levels = options.feature_levels;
+  job_options.focus_levels = options.focus_levels;
   job_options.stop_after = options.stop_after;
   job_options.allow_open = options.allow_open;
   job_options.allow_self_intersections = options.allow_self_intersections;

@@ -28,6 +28,7 @@ struct MeshJobOptions {
   std::vector<std::string> region_edges;  // --region-edge REGION=LENGTH, REGION an id or a name
   double coarse_cell = 0.0;
   int feature_levels = 6;
+  int focus_levels = 3;  // MeshOptions::focus_levels (0: off)
   std::string stop_after = "finish";  // grid | dmesh | compress | finish
   bool allow_open = false;
   bool allow_self_intersections = false;

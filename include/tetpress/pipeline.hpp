@@ -113,6 +113,20 @@ struct MeshOptions {
   // this half thickness (in finest edges), holes get w = 1/2 caps.
   bool winding_solid = false;
   double sheet_half_thickness_edges = 0.75;
+  // A winding solid with thin parts on: after the improvement, where the solid's surface lies
+  // farther than focus_distance_edges finest edges from the mesh boundary (measured as the
+  // report does: measure_solid_surface_fidelity), the thin-part refinement may go focus_levels
+  // past feature_levels within focus_reach_edges finest edges of those input triangles, and
+  // the stages from the grid on run once more. Where the first mesh is that close everywhere
+  // it is the result, as without. 0: off. With both flags: beast -e 1%, whose slot 0.23
+  // finest edges wide the feature levels leave filled, 1.18 -> 0.81 finest edges, 244,417 ->
+  // 312,172 tets, 26.02 -> 26.03 degrees, 4.5 -> 9.5 s; ogre -l 13, thin voids inside,
+  // 3.83 -> 1.37 finest edges, 434,371 -> 800,717 tets, 26.02 -> 25.45 degrees, 13 -> 44-57 s
+  // (the improvement's targets near the holes' rims); reach 1 or 0.5: beast 0.85 / 0.93,
+  // ogre no faster. Three focused passes on ogre -l 13: 1.37 -> 1.19 -> 1.16, 5.2M tets, 379 s.
+  int focus_levels = 3;
+  double focus_distance_edges = 1.0;
+  double focus_reach_edges = 2.0;
 };
 
 struct StageTiming {
@@ -144,6 +158,10 @@ struct PipelineStats {
   bool compress_stalled = false;  // the stall rule (CompressParams::stall_steps) ended the run
   int64_t solid_internal_triangles = 0;  // MeshOptions::winding_solid: input triangles inside the solid
   int64_t solid_sheet_triangles = 0;     // ... and sheets, meshed as plates
+  // MeshOptions::focus_levels: the input triangles the focused pass refined near (0: it did not
+  // run), and the solid surface's input -> mesh distance of the first mesh.
+  int64_t focus_triangles = 0;
+  double focus_first_input_to_mesh = 0.0;
   double max_distance_left = 0.0;
   double mean_distance_left = 0.0;
   double min_height_ratio = 1.0;

@@ -11,7 +11,7 @@ grid onto the boundary), with numpy arrays in and out::
 Every meshing option of the command line is a keyword, named as its long option:
 ``edge_length`` ("1%" or 0.01, or a list for several resolutions), ``max_level`` (an int or a
 list), ``min_level``, ``tolerance``, ``region_edge`` ({"salt": "0.5%"} or ["salt=0.5%"]),
-``coarse_cell``, ``feature_levels``, ``stop_after``, ``allow_open``,
+``coarse_cell``, ``feature_levels``, ``focus_levels``, ``stop_after``, ``allow_open``,
 ``allow_self_intersections``, ``finish`` (False: the CLI's --no-finish), ``polish`` (False:
 --no-polish). A bad input raises
 ValueError with the command line's message; an internal failure raises RuntimeError.

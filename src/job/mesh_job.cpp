@@ -307,11 +307,14 @@ MeshJob::MeshJob(BoundaryModel model, MeshJobOptions options) : model_(std::move
     throw InvalidInput(fmt::format("--min-level {}: expected a level in [0, 60]", options_.min_level));
   if (options_.feature_levels < 0 || options_.feature_levels > 12)
     throw InvalidInput(fmt::format("--feature-levels {}: expected a count in [0, 12]", options_.feature_levels));
+  if (options_.focus_levels < 0 || options_.focus_levels > 12)
+    throw InvalidInput(fmt::format("--focus-levels {}: expected a count in [0, 12]", options_.focus_levels));
   if (!(options_.coarse_cell >= 0.0) || !std::isfinite(options_.coarse_cell))
     throw InvalidInput(fmt::format("--coarse-cell {}: expected a positive length", options_.coarse_cell));
   mesh_options_.min_level = options_.min_level;
   mesh_options_.coarse_cell = options_.coarse_cell;
   mesh_options_.feature_levels = options_.feature_levels;
+  mesh_options_.focus_levels = options_.focus_levels;
   mesh_options_.finish = options_.finish;
   if (!options_.polish) mesh_options_.one_region_polish_target_deg = 0.0;
   mesh_options_.stop_after = stop_after;
@@ -432,6 +435,7 @@ nlohmann::json MeshJob::level_report(const MeshJobLevel& level, const std::strin
         {"finest_edge_length", stats.finest_edge_length},
         {"coarse_cell", stats.coarse_cell},
         {"feature_levels", options_.feature_levels},
+        {"focus_levels", options_.focus_levels},
         {"feature_max_level", stats.feature_max_level},
         {"min_level", options_.min_level},
         {"global_level", stats.global_level},
@@ -458,7 +462,12 @@ nlohmann::json MeshJob::level_report(const MeshJobLevel& level, const std::strin
       {"winding_solid",
        {{"used", mesh_options_.winding_solid},
         {"internal_triangles", stats.solid_internal_triangles},
-        {"sheet_triangles", stats.solid_sheet_triangles}}},
+        {"sheet_triangles", stats.solid_sheet_triangles},
+        {"focus_triangles", stats.focus_triangles},
+        {"focus_first_input_to_mesh_over_finest_edge", stats.focus_triangles > 0
+                                                            ? nlohmann::json(stats.focus_first_input_to_mesh /
+                                                                             stats.finest_edge_length)
+                                                            : nlohmann::json()}}},
       {"compress",
        {{"steps", stats.compress_steps},
         {"marked", stats.marked},

@@ -373,7 +373,8 @@ class PipelineRun {
       compress();
       if (options_.stop_after == PipelineStage::finish && options_.finish) improve();
       stats_.tolerance_passes = pass;
-      if (!refine_where_beyond_tolerance(pass)) break;
+      if (refine_where_beyond_tolerance(pass)) continue;
+      if (!focus_where_input_far()) break;
     }
     finish_labels();
     return std::move(result_);
@@ -455,6 +456,8 @@ class PipelineRun {
       half_thickness_ = distance_->minima(std::move(half_thickness));
     }
     stats_.feature_max_level = stats_.max_level + std::max(0, options_.feature_levels);
+    focus_ = {};
+    focus_edge_ = 0.0;
     grid_params_.max_level = stats_.feature_max_level;
     if (grid_params_.lattice_level < grid_params_.max_level) grid_params_.lattice_level = grid_params_.max_level;
   }
@@ -538,6 +541,10 @@ class PipelineRun {
         // within the radius, so where no thinner triangle does (nor, then, any triangle at all:
         // the test above is not needed) the answer is no, mostly without a search below the root.
         if (!thin_parts() || !distance_->any_within_below(centroid, radius, half_thickness_, radius))
+          return false;
+        // Past the feature levels (MeshOptions::focus_levels): only near the triangles focused on.
+        if (radius <= focus_edge_ &&
+            !distance_->any_within_below(centroid, radius + options_.focus_reach_edges * finest_edge, focus_, 0.5))
           return false;
         const int32_t nearest = distance_->closest(centroid).triangle;
         return radius > half_thickness_.per_triangle[static_cast<std::size_t>(nearest)];
@@ -1030,6 +1037,39 @@ class PipelineRun {
     return true;
   }
 
+  // MeshOptions::focus_levels, after a full run on a winding solid: where the solid's surface is
+  // farther than focus_distance_edges from the mesh boundary, the thin-part refinement goes
+  // deeper near those triangles; true when the stages are to run again (once per level).
+  bool focus_where_input_far() {
+    if (!solid_ || !thin_parts() || options_.focus_levels <= 0 || focus_edge_ > 0.0 || !stats_.improved)
+      return false;
+    const StageClock clock(stats_, "focus check");
+    const double finest_edge = stats_.finest_edge_length;
+    FidelityParams params;
+    params.far_input_distance = options_.focus_distance_edges * finest_edge;
+    const Fidelity fidelity = measure_solid_surface_fidelity(model_, result_.internal_triangles,
+                                                             result_.crossing_triangles, solid_.get(),
+                                                             mesh_boundary(result_.mesh), params);
+    stats_.focus_first_input_to_mesh = fidelity.input_to_mesh.max;
+    if (fidelity.far_input_triangles.empty()) return false;
+    std::vector<double> focused(model_.triangles.size(), 1.0);
+    for (const int32_t t : fidelity.far_input_triangles) focused[static_cast<std::size_t>(t)] = 0.0;
+    focus_ = distance_->minima(std::move(focused));
+    focus_edge_ = bmt_mean_edge_length(stats_.coarse_cell, stats_.feature_max_level) * (1.0 + 1e-9);
+    stats_.focus_triangles = static_cast<int64_t>(fidelity.far_input_triangles.size());
+    stats_.feature_max_level += options_.focus_levels;
+    grid_params_.max_level = stats_.feature_max_level;
+    grid_params_.lattice_level = std::max(grid_params_.lattice_level, grid_params_.max_level);
+    spdlog::info("focus: {} input triangles up to {:.3g} finest edges from the mesh boundary (more than {:.3g}): "
+                 "up to {} more levels near them, meshing again",
+                 stats_.focus_triangles, fidelity.input_to_mesh.max / finest_edge, options_.focus_distance_edges,
+                 options_.focus_levels);
+    result_.mesh = TetMesh{};
+    result_.marked.clear();
+    result_.arrived.clear();
+    return true;
+  }
+
   void finish_labels() {
     if (stats_.multi_region) {
       name_regions(result_.mesh, model_);
@@ -1055,6 +1095,10 @@ class PipelineRun {
   // Thin parts are on (MeshOptions::feature_levels): the half thicknesses were found.
   bool thin_parts() const { return !half_thickness_.per_triangle.empty(); }
   TriangleMinima half_thickness_;         // thin parts: per triangle, the least medial radius of its corners
+  // MeshOptions::focus_levels: 0 on the triangles focused on (1 elsewhere), and the mean edge
+  // of the feature levels' deepest level (0: no focus), past which the grid splits only near them.
+  TriangleMinima focus_;
+  double focus_edge_ = 0.0;
   std::optional<BoundarySizing> sizing_;  // MeshOptions::sizing.tolerance or region_edges
   std::vector<DeviationDecision> deviation_memo_;  // sorted by key (flat_enough_memo)
   int deepest_region_level_ = 0;          // the level of the finest region edge (0: none)

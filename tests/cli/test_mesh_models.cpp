@@ -236,16 +236,64 @@ INSTANTIATE_TEST_SUITE_P(OnePercent, MeshDirty,
 // inside its solid. Ogre at -l 15 (1.08M tets) ends its d-mesh passes with a collapsing edge
 // left, which failed the run before such edges were accepted at the pass limit (24.66..131.12
 // degrees then). Ogre at -l 13 with 9 feature levels (1.38M tets, 65 s) needs 64 d-mesh passes
-// to make its boundary manifold: it failed at the 32-pass limit before validity_passes.
+// to make its boundary manifold: it failed at the 32-pass limit before validity_passes (without
+// the focused pass, whose 3 more levels there would take minutes). Beast's slot 0.23 finest
+// edges wide is opened by the focused pass (input -> mesh 1.18 -> 0.81 finest edges).
 class MeshDirtyFine : public ::testing::TestWithParam<DirtyCase> {};
 TEST_P(MeshDirtyFine, GiveTheSolidTheyEnclose) { mesh_dirty_and_judge(GetParam()); }
 INSTANTIATE_TEST_SUITE_P(OnePercent, MeshDirtyFine,
-                         ::testing::Values(DirtyCase{"beast", "dirty/beast.obj", 1.5}, DirtyCase{"ogre", "dirty/ogre.obj", 5.5},
+                         ::testing::Values(DirtyCase{"beast", "dirty/beast.obj"}, DirtyCase{"ogre", "dirty/ogre.obj", 5.5},
                                            DirtyCase{"ogre_l15", "dirty/ogre.obj", 5.5, {"-l", "15"}, 131.5},
                                            DirtyCase{"ogre_l13_features9", "dirty/ogre.obj", 5.5,
-                                                     {"-l", "13", "--feature-levels", "9"}, 131.5},
+                                                     {"-l", "13", "--feature-levels", "9", "--focus-levels", "0"}, 131.5},
                                            DirtyCase{"fandisk_holes", "holes:fandisk"}, DirtyCase{"homer_holes", "holes:homer"}),
                          dirty_name);
+
+// MeshOptions::focus_levels: an open block with a slot 0.26 finest edges wide (0.1 at -e 8%),
+// which the feature levels leave filled (input -> mesh 2.36 finest edges, the slot's depth), is
+// meshed again with 3 more levels near the slot's walls: the slot opens (0.19 finest edges).
+TEST(MeshDirtyInput, FocusOpensANarrowSlot) {
+  const ScratchDir dir("slot");
+  const std::string input = dir.file("slot.obj").string();
+  const ProcessResult made =
+      run_process("/usr/bin/python3", std::vector<std::string>{std::string(TETPRESS_SOURCE_DIR) + "/bench/dirty/make_slot.py",
+                                                               input, "--width", "0.1", "--open"});
+  ASSERT_EQ(made.exit_status, 0) << made.err;
+  const auto mesh_and_judge = [&](const std::string& focus_levels) {
+    const auto out = dir.file("slot" + focus_levels + ".msh");
+    const auto report_path = dir.file("slot" + focus_levels + ".json");
+    const ProcessResult run = run_tetpress({input, "-e", "8%", "--allow-open", "--focus-levels", focus_levels, "-o",
+                                            out.string(), "--report", report_path.string(), "-q"});
+    EXPECT_EQ(run.exit_status, 0) << run.err;
+    const ProcessResult judged = run_process(TETPRESS_TETQUALITY, {out.string(), "--surface", input});
+    EXPECT_EQ(judged.exit_status, 0) << judged.err;
+    return std::pair{nlohmann::json::parse(slurp(report_path)), nlohmann::json::parse(judged.out)};
+  };
+  const auto [plain_report, plain] = mesh_and_judge("0");
+  const auto [focused_report, focused] = mesh_and_judge("3");
+  const double finest_edge = focused_report["options"]["finest_edge_length"].get<double>();
+  EXPECT_EQ(plain_report["options"]["finest_edge_length"].get<double>(), finest_edge);
+  const auto input_to_mesh = [&](const nlohmann::json& q) {
+    return q["distance"]["ref_to_mesh"]["hausdorff"].get<double>() / finest_edge;
+  };
+  EXPECT_EQ(plain_report["winding_solid"]["focus_triangles"].get<int64_t>(), 0);
+  EXPECT_TRUE(plain_report["winding_solid"]["focus_first_input_to_mesh_over_finest_edge"].is_null());
+  EXPECT_GT(input_to_mesh(plain), 2.0);
+  EXPECT_GT(focused_report["winding_solid"]["focus_triangles"].get<int64_t>(), 0);
+  EXPECT_NEAR(focused_report["winding_solid"]["focus_first_input_to_mesh_over_finest_edge"].get<double>(),
+              input_to_mesh(plain), 0.05);
+  EXPECT_LE(input_to_mesh(focused), 0.5);
+  EXPECT_GT(focused["n_tets"].get<int64_t>(), plain["n_tets"].get<int64_t>());
+  for (const nlohmann::json* q : {&plain, &focused}) {
+    expect_valid_and_conforming(*q);
+    EXPECT_GE((*q)["min_dihedral_deg"].get<double>(), 26.0);
+    EXPECT_LE((*q)["max_dihedral_deg"].get<double>(), 126.0);
+  }
+  // The slot's volume (0.3 of 16.1) is out of the focused mesh, not of the other.
+  const double volume = 16.1;
+  EXPECT_NEAR(focused["total_volume"].get<double>(), volume, 0.005 * volume);
+  EXPECT_GT(plain["total_volume"].get<double>(), 1.01 * volume);
+}
 
 TEST(MeshDirtyInput, CowIsRefusedWithAClearMessage) {
   const ScratchDir dir("cow");

@@ -105,8 +105,9 @@ def test_keywords_of_the_cli():
     loose = tetpress.mesh_file(SPOT, tolerance="2%")
     assert loose.report["options"]["tolerance"] > 0
     assert loose.report["fidelity"]["within_tolerance"] is not None
-    grid = tetpress.mesh_file(SPOT, max_level=8, stop_after="grid")
+    grid = tetpress.mesh_file(SPOT, max_level=8, stop_after="grid", focus_levels=0)
     assert set(grid.region_names.values()) == {"inside", "crossing", "outside"}
+    assert grid.report["options"]["focus_levels"] == 0
     plain = tetpress.mesh_file(SPOT, max_level=10, polish=False)
     assert plain.report["improve"]["polish_target_deg"] == 0
     assert tetpress.mesh_file(SPOT, max_level=10).report["improve"]["polish_target_deg"] == 28.5
