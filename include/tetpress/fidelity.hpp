@@ -42,6 +42,9 @@ struct FidelityParams {
   // The input triangles with a (counted) sample farther than this from the mesh boundary are
   // listed in Fidelity::far_input_triangles (infinity: none listed).
   double far_input_distance = std::numeric_limits<double>::infinity();
+  // false: only input -> mesh is measured (mesh_to_input stays zero), for a caller that asks
+  // about the input's coverage alone.
+  bool measure_mesh_to_input = true;
 };
 
 struct OneSidedDistance {

@@ -14,7 +14,6 @@
 #include "tetpress/distance.hpp"
 #include "tetpress/errors.hpp"
 #include "tetpress/model_json.hpp"
-#include "tetpress/winding_solid.hpp"
 
 namespace tetpress {
 namespace {

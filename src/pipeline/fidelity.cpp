@@ -556,13 +556,17 @@ FidelityReport measure_fidelity_report(const BoundaryModel& input, const Boundar
   const double diagonal = report.global.diagonal;
   const double spacing = params.spacing_fraction * diagonal;
   const double tolerance = params.tolerance_fraction * diagonal;
-  const Target to_input(input, pairs, params.shared_searches);
   const Target to_mesh(surface, pairs, params.shared_searches);
-  const OneSidedResult mesh_to_input =
-      sample_distances(surface, pairs, to_input, spacing, tolerance, params.refinement_budget, SampleFilter{}, kInf,
-                       [&](double f) {
-                         if (params.progress) params.progress(0.5 * f);
-                       });
+  OneSidedResult mesh_to_input;
+  mesh_to_input.per_pair.assign(pairs.size(), OneSidedDistance{});
+  if (params.measure_mesh_to_input) {
+    const Target to_input(input, pairs, params.shared_searches);
+    mesh_to_input =
+        sample_distances(surface, pairs, to_input, spacing, tolerance, params.refinement_budget, SampleFilter{}, kInf,
+                         [&](double f) {
+                           if (params.progress) params.progress(0.5 * f);
+                         });
+  }
   SampleFilter input_filter;
   if (!params.filtered_input.empty()) {
     if (!params.input_sample_counts) throw InvalidInput("fidelity: filtered_input without input_sample_counts");

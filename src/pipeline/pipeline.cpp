@@ -1047,6 +1047,7 @@ class PipelineRun {
     const double finest_edge = stats_.finest_edge_length;
     FidelityParams params;
     params.far_input_distance = options_.focus_distance_edges * finest_edge;
+    params.measure_mesh_to_input = false;
     const Fidelity fidelity = measure_solid_surface_fidelity(model_, result_.internal_triangles,
                                                              result_.crossing_triangles, solid_.get(),
                                                              mesh_boundary(result_.mesh), params);

@@ -365,7 +365,19 @@ TEST(InterfaceFidelity, FarInputTrianglesAreListed) {
   EXPECT_TRUE(measure_fidelity(input, mesh, kParams).far_input_triangles.empty());  // by default none
   FidelityParams far = kParams;
   far.far_input_distance = 0.4;
-  EXPECT_EQ(measure_fidelity(input, mesh, far).far_input_triangles, (std::vector<int32_t>{wall_first, wall_first + 1}));
+  const Fidelity both = measure_fidelity(input, mesh, far);
+  EXPECT_EQ(both.far_input_triangles, (std::vector<int32_t>{wall_first, wall_first + 1}));
+  // Input -> mesh alone: the same figures and list, mesh -> input not measured.
+  far.measure_mesh_to_input = false;
+  const Fidelity one_way = measure_fidelity(input, mesh, far);
+  EXPECT_EQ(one_way.far_input_triangles, both.far_input_triangles);
+  EXPECT_EQ(one_way.input_to_mesh.max, both.input_to_mesh.max);
+  EXPECT_EQ(one_way.input_to_mesh.mean, both.input_to_mesh.mean);
+  EXPECT_EQ(one_way.input_to_mesh.samples, both.input_to_mesh.samples);
+  EXPECT_EQ(one_way.mesh_to_input.samples, 0);
+  EXPECT_EQ(one_way.mesh_to_input.max, 0.0);
+  EXPECT_GT(both.mesh_to_input.samples, 0);
+  far.measure_mesh_to_input = true;
   far.far_input_distance = 0.51;  // the wall's farthest points lie at 0.5
   EXPECT_TRUE(measure_fidelity(input, mesh, far).far_input_triangles.empty());
   far.far_input_distance = 0.2;
