@@ -1031,10 +1031,16 @@ class PipelineRun {
     spdlog::info("tolerance: {} boundary points farther than {:.4g} from the input or the input from them (up to "
                  "{:.4g}); {} input triangles require finer edges: meshing again (pass {})",
                  misses.points.size(), stats_.tolerance, misses.worst, lowered, pass + 1);
-    result_.mesh = TetMesh{};  // the stats stay: the next pass overwrites them
+    drop_mesh_for_next_pass();
+    return true;
+  }
+
+  // Before the stages from the grid on run again (a tolerance pass, the focused pass): the
+  // mesh and its per-vertex flags go; the stats stay, the next pass overwrites them.
+  void drop_mesh_for_next_pass() {
+    result_.mesh = TetMesh{};
     result_.marked.clear();
     result_.arrived.clear();
-    return true;
   }
 
   // MeshOptions::focus_levels, after a full run on a winding solid: where the solid's surface is
@@ -1065,9 +1071,7 @@ class PipelineRun {
                  "up to {} more levels near them, meshing again",
                  stats_.focus_triangles, fidelity.input_to_mesh.max / finest_edge, options_.focus_distance_edges,
                  options_.focus_levels);
-    result_.mesh = TetMesh{};
-    result_.marked.clear();
-    result_.arrived.clear();
+    drop_mesh_for_next_pass();
     return true;
   }
 
