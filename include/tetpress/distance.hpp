@@ -62,6 +62,10 @@ class WindingNumbers {
   void fast(const Vec3& p, std::span<double> w, double beta) const;  // this beta instead of the params'
   // fast(p, w, beta)[region] (the same bits), at about the cost of one slot's far field.
   double fast_region(const Vec3& p, int32_t region, double beta) const;
+  // fast_region(p, region, beta) (the same bits, exact when beta <= 0) and, in `gradient`, the
+  // gradient of the terms it sums: each far node's expansion and each near triangle's solid
+  // angle differentiated in p (the sum jumps where a node changes between far and near).
+  double fast_region_gradient(const Vec3& p, int32_t region, double beta, Vec3& gradient) const;
   // The region r >= 1 with the largest w_r > 0.5, else 0 (exterior).
   int32_t region_of(const Vec3& p) const;        // hierarchical
   int32_t region_of_exact(const Vec3& p) const;  // direct sum over every triangle

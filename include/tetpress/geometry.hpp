@@ -72,6 +72,25 @@ inline double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec
   return 2.0 * std::atan2(numerator, denominator);
 }
 
+// The gradient of solid_angle(p, a, b, c) in p (p off the triangle): by Stokes' theorem a sum
+// over the three edges of the segment integral of dl x (x - p) / |x - p|^3, which for an edge
+// from p + u to p + v is (u x v) / |u x v|^2 times (v - u) . (v / |v| - u / |u|). An edge whose
+// line passes through p adds nothing (its integrand is zero there).
+inline Vec3 solid_angle_gradient(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 r[3] = {a - p, b - p, c - p};
+  const double l[3] = {norm(r[0]), norm(r[1]), norm(r[2])};
+  Vec3 g;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3& u = r[k];
+    const Vec3& v = r[(k + 1) % 3];
+    const Vec3 n = cross(u, v);
+    const double n2 = squared_norm(n);
+    if (!(n2 > 1e-30 * l[k] * l[k] * l[(k + 1) % 3] * l[(k + 1) % 3])) continue;
+    g += (dot(v - u, v / l[(k + 1) % 3] - u / l[k]) / n2) * n;
+  }
+  return g;
+}
+
 // Axis-aligned box; an empty box has min > max.
 struct Box3 {
   Vec3 min{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),

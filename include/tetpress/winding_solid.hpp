@@ -26,8 +26,9 @@ struct WindingSolidParams {
   // gives a sheet wants it covered; the plates join the solid.
   double sheet_half_thickness = 0.0;
   // Over a hole (the nearest bounding point on an open edge) the target is the w = 1/2 level
-  // set, reached by Newton steps on w with central differences of this step (> 0).
-  double gradient_step = 0.0;
+  // set, reached by Newton steps on w (its gradient from the hierarchical sum), each at most
+  // the bounding point's distance or this long, whichever is longer; 0: no caps.
+  double cap_step = 0.0;
   WindingParams winding;
 };
 
@@ -41,6 +42,9 @@ struct SolidTarget {
   Vec3 closest;                  // the nearest point found on the solid's boundary
   Vec3 normal;                   // the boundary's outward unit normal there
   bool on_cap = false;           // closest lies on a hole's w = 1/2 cap
+  // The nearest bounding triangle (an index among the bounding ones; -1: none): a hint for
+  // the next query near p.
+  int32_t bounding_triangle = -1;
 };
 
 // Built from a one-region surface (region pair {1, 0}, outward normals, as outer_boundary()
@@ -58,7 +62,9 @@ class WindingSolid {
   SolidTarget target(const Vec3& p) const;
   // target() without the side where it needs none: signed_distance >= 0 then (the side is
   // found only where a plate's boundary could be nearer than the bounding triangles').
-  SolidTarget nearest_point(const Vec3& p) const;
+  // `hint`: a bounding_triangle of an earlier answer near p, or -1; the answer is the same with
+  // any hint (BoundaryDistance::closest), found sooner with a good one.
+  SolidTarget nearest_point(const Vec3& p, int32_t hint = -1) const;
   bool inside(const Vec3& p) const;  // w >= 1/2, or within a plate
   double winding_number(const Vec3& p) const;  // of the bounding and internal triangles
   const std::vector<TriangleRole>& roles() const;  // per surface triangle

@@ -145,9 +145,9 @@ void WindingNumbers::fast(const Vec3& p, std::span<double> w) const { fast(p, w,
 
 namespace {
 
-// 1 / |d|^3, 1 / |d|^5 and 1 / |d|^7 of a node's centre seen from the point.
+// 1 / |d|^3, 1 / |d|^5, 1 / |d|^7 and 1 / |d|^9 of a node's centre seen from the point.
 struct FarPowers {
-  double inv3, inv5, inv7;
+  double inv3, inv5, inv7, inv9;
 };
 
 // The far field of one node and region (its dipole, first and second moments) seen from
@@ -176,6 +176,42 @@ double far_field(const Vec3& dip, const std::array<double, 9>& mm, const std::ar
   return dot(d, dip) * f.inv3 + trace * f.inv3 - 3.0 * dmd * f.inv5 + second;
 }
 
+// The gradient of far_field in d, term by term (grad |d|^-n = -n d |d|^-(n+2)); the gradient
+// in the point p is its negative, since d = center - p.
+Vec3 far_field_gradient(const Vec3& dip, const std::array<double, 9>& mm, const std::array<double, 18>& n2,
+                        const Vec3& d, const FarPowers& f) {
+  const double trace = mm[0] + mm[4] + mm[8];
+  const Vec3 md{mm[0] * d.x + mm[1] * d.y + mm[2] * d.z, mm[3] * d.x + mm[4] * d.y + mm[5] * d.z,
+                mm[6] * d.x + mm[7] * d.y + mm[8] * d.z};
+  const Vec3 mtd{mm[0] * d.x + mm[3] * d.y + mm[6] * d.z, mm[1] * d.x + mm[4] * d.y + mm[7] * d.z,
+                 mm[2] * d.x + mm[5] * d.y + mm[8] * d.z};
+  const double dmd = dot(d, md);
+  // row = sum_a (N_a d)_a, dtrace = sum_a d_a tr N_a, ddnd = sum_a d_a d^T N_a d and their
+  // gradients: sum_a (row a of N_a), (tr N_j)_j, (d^T N_j d + 2 sum_a d_a (N_a d)_j)_j.
+  double row = 0.0, dtrace = 0.0, ddnd = 0.0;
+  Vec3 grad_row, grad_dtrace, grad_ddnd;
+  for (int a = 0; a < 3; ++a) {
+    const double* q = &n2[static_cast<std::size_t>(6 * a)];
+    const Vec3 nd{q[0] * d.x + q[3] * d.y + q[4] * d.z, q[3] * d.x + q[1] * d.y + q[5] * d.z,
+                  q[4] * d.x + q[5] * d.y + q[2] * d.z};
+    const Vec3 row_a = a == 0 ? Vec3{q[0], q[3], q[4]} : a == 1 ? Vec3{q[3], q[1], q[5]} : Vec3{q[4], q[5], q[2]};
+    const double tr = q[0] + q[1] + q[2];
+    const double dnd = dot(d, nd);
+    row += nd[a];
+    dtrace += d[a] * tr;
+    ddnd += d[a] * dnd;
+    grad_row += row_a;
+    grad_dtrace[a] = tr;
+    grad_ddnd[a] += dnd;
+    grad_ddnd += (2.0 * d[a]) * nd;
+  }
+  const Vec3 second = 0.5 * ((-3.0 * f.inv5) * (2.0 * grad_row + grad_dtrace) +
+                             (15.0 * (2.0 * row + dtrace) * f.inv7) * d + (15.0 * f.inv7) * grad_ddnd -
+                             (105.0 * ddnd * f.inv9) * d);
+  return f.inv3 * dip - (3.0 * dot(d, dip) * f.inv5) * d - (3.0 * trace * f.inv5) * d -
+         (3.0 * f.inv5) * (md + mtd) + (15.0 * dmd * f.inv7) * d + second;
+}
+
 }  // namespace
 
 // The hierarchical sum: far(node, d, powers) for a node farther than beta times its radius,
@@ -194,7 +230,8 @@ void WindingNumbers::Impl::traverse(const Vec3& p, double beta, Far&& far, Leaf&
     if (d2 > beta2 * r * r) {
       const double inv3 = 1.0 / (d2 * std::sqrt(d2));
       const double inv5 = inv3 / d2;
-      far(static_cast<std::size_t>(k), d, FarPowers{inv3, inv5, inv5 / d2});
+      const double inv7 = inv5 / d2;
+      far(static_cast<std::size_t>(k), d, FarPowers{inv3, inv5, inv7, inv7 / d2});
     } else if (first_child[k] < 0) {
       leaf(begin[k], end[k]);
     } else {
@@ -253,6 +290,49 @@ double WindingNumbers::fast_region(const Vec3& p, int32_t region, double beta) c
           if (pair.to == region) sum -= om;
         }
       });
+  return sum * (0.25 * std::numbers::inv_pi);
+}
+
+double WindingNumbers::fast_region_gradient(const Vec3& p, int32_t region, double beta, Vec3& gradient) const {
+  const Impl& m = *impl_;
+  if (region < 0 || region >= m.slots)
+    throw InvalidInput("winding numbers: no region slot " + std::to_string(region));
+  // fast_region's terms in its order, each with its gradient; at beta <= 0 (or without a
+  // tree) every triangle exactly, in the order exact() adds them.
+  double sum = 0.0;
+  Vec3 g;
+  const auto leaf = [&](int32_t b, int32_t e) {
+    for (int32_t i = b; i < e; ++i) {
+      const RegionPair& pair = m.regions[static_cast<std::size_t>(i)];
+      if (pair.from != region && pair.to != region) continue;
+      const auto& c = m.corners[static_cast<std::size_t>(i)];
+      const double om = solid_angle(p, c[0], c[1], c[2]);
+      const Vec3 dom = solid_angle_gradient(p, c[0], c[1], c[2]);
+      if (pair.from == region) {
+        sum += om;
+        g += dom;
+      }
+      if (pair.to == region) {
+        sum -= om;
+        g -= dom;
+      }
+    }
+  };
+  if (beta <= 0.0 || m.first_child.empty()) {
+    leaf(0, static_cast<int32_t>(m.corners.size()));
+  } else {
+    const auto slots = static_cast<std::size_t>(m.slots);
+    const auto r = static_cast<std::size_t>(region);
+    m.traverse(
+        p, beta,
+        [&](std::size_t k, const Vec3& d, const FarPowers& f) {
+          const std::size_t at = k * slots + r;
+          sum += far_field(m.dipole[at], m.moment[at], m.moment2[at], d, f);
+          g -= far_field_gradient(m.dipole[at], m.moment[at], m.moment2[at], d, f);
+        },
+        leaf);
+  }
+  gradient = (0.25 * std::numbers::inv_pi) * g;
   return sum * (0.25 * std::numbers::inv_pi);
 }
 

@@ -168,38 +168,37 @@ struct WindingSolid::Impl {
     if (std::abs(coarse - 0.5) > kCoarseMargin) return coarse > 0.5;
     return w(p) >= 0.5;
   }
-  // By central differences. At the coarse beta instead, ogre -l 14 focused on its thin voids
-  // (1.15M tets) took 67 s instead of 117, but homer with 3 holes of 4% -e 1% fell from 28.19
-  // to 27.24 degrees, the own torus-and-ball -l 12 from 26.08 to 25.54.
-  Vec3 gradient(const Vec3& p) const {
-    const double h = params.gradient_step;
-    Vec3 g;
-    for (int axis = 0; axis < 3; ++axis) {
-      Vec3 e;
-      e[axis] = h;
-      g[axis] = (w(p + e) - w(p - e)) / (2.0 * h);
+  // w at the set beta and its gradient (the hierarchical sum's terms differentiated: one
+  // traversal, where central differences took six). It replaced differences of a quarter finest
+  // edge (ogre -l 13 focused: the improvement 62 -> 45 s under load). Minimum angles moved
+  // within what a 4% change of that step moved them by (the own torus-and-ball -l 12 / 14:
+  // 25.82 / 26.01 degrees at 0.24, 26.08 / 25.79 at 0.25, 25.53 / 24.32 at 0.26; 25.11 / 25.38
+  // with the gradient; homer with 3 holes 28.04 / 28.19 / 28.17 and 28.04).
+  double w_and_gradient(const Vec3& p, Vec3& g) const {
+    if (!winding) {
+      g = Vec3{};
+      return 0.0;
     }
-    return g;
+    return winding->fast_region_gradient(p, 1, params.winding.beta, g);
   }
   // Newton steps from p to the w = 1/2 level set, each at most max_step long; nullopt when
   // they do not get there. A step that does not reduce |w - 1/2| ends the search: near the
   // level set Newton's steps shrink it, so the level set is out of reach from here (a step
   // crossed the input surface, where w jumps by 1, or the field is too flat). The point before
   // that step is taken when it is within 1e-3, as after the last step. On ogre -e 1% 72% of
-  // the searches failed, most after all 8 steps (63 evaluations of w each): 3.9 s of CPU. A
-  // step that takes the search farther than `reach` from p ends it too (the caller takes no
+  // the searches failed, most after all 8 steps. A step that takes the search farther than `reach` from p ends it too (the caller takes no
   // point that far).
   std::optional<std::pair<Vec3, Vec3>> onto_level_set(const Vec3& p, double max_step, double reach) const {
     Vec3 q = p, previous_q;
     Vec3 previous_g;
     double previous_f = std::numeric_limits<double>::infinity();
     for (int iteration = 0; iteration < 8; ++iteration) {
-      const double f = w(q) - 0.5;
+      Vec3 g;
+      const double f = w_and_gradient(q, g) - 0.5;
       if (!(std::abs(f) < std::abs(previous_f))) {
         if (std::abs(previous_f) < 1e-3) return std::pair{previous_q, -1.0 * normalized(previous_g)};
         return std::nullopt;
       }
-      const Vec3 g = gradient(q);
       const double g2 = squared_norm(g);
       if (!(g2 > 0.0)) return std::nullopt;
       if (std::abs(f) < 1e-4) return std::pair{q, (-1.0 / std::sqrt(g2)) * g};
@@ -212,9 +211,10 @@ struct WindingSolid::Impl {
       q -= step;
       if (squared_norm(q - p) > reach * reach) return std::nullopt;
     }
-    return std::abs(w(q) - 0.5) < 1e-3 ? std::optional(std::pair{q, -1.0 * normalized(gradient(q))}) : std::nullopt;
+    Vec3 g;
+    return std::abs(w_and_gradient(q, g) - 0.5) < 1e-3 ? std::optional(std::pair{q, -1.0 * normalized(g)}) : std::nullopt;
   }
-  SolidTarget target(const Vec3& p, bool side) const;
+  SolidTarget target(const Vec3& p, bool side, int32_t hint) const;
   bool on_rim(std::size_t k, const TriangleFeature& feature) const {
     switch (feature.kind) {
       case FeatureKind::face: return false;
@@ -313,10 +313,10 @@ bool WindingSolid::inside(const Vec3& p) const {
   return m.sheets && m.sheets->any_within(p, m.params.sheet_half_thickness);
 }
 
-SolidTarget WindingSolid::target(const Vec3& p) const { return impl_->target(p, true); }
-SolidTarget WindingSolid::nearest_point(const Vec3& p) const { return impl_->target(p, false); }
+SolidTarget WindingSolid::target(const Vec3& p) const { return impl_->target(p, true, -1); }
+SolidTarget WindingSolid::nearest_point(const Vec3& p, int32_t hint) const { return impl_->target(p, false, hint); }
 
-SolidTarget WindingSolid::Impl::target(const Vec3& p, bool side) const {
+SolidTarget WindingSolid::Impl::target(const Vec3& p, bool side, int32_t hint) const {
   const Impl& m = *this;
   // The nearest plate's boundary point (a plate: a sheet thickened by sheet_half_thickness
   // each way) and its signed distance.
@@ -334,7 +334,7 @@ SolidTarget WindingSolid::Impl::target(const Vec3& p, bool side) const {
   SolidTarget best;
   best.signed_distance = kInf;
   if (m.bounding) {
-    NearestResult r = side ? m.bounding->nearest_by_pseudo_normals(p) : m.bounding->closest(p);
+    NearestResult r = side ? m.bounding->nearest_by_pseudo_normals(p, hint) : m.bounding->closest(p, hint);
     // Without `side` the side decides only between the solid and a plate that could be nearer
     // than the bounding point (the signed distance is then at most the unsigned one).
     if (!side && plate && plate->signed_distance < r.distance && r.triangle >= 0) {
@@ -346,18 +346,22 @@ SolidTarget WindingSolid::Impl::target(const Vec3& p, bool side) const {
       bool inside = false;
       if (side) inside = m.clean_feature(k, r.feature) && r.region >= 0 ? r.region != 0 : m.inside_winding(p);
       const double sign = inside ? -1.0 : 1.0;
-      best = {sign * r.distance, r.closest, m.bounding_normal[k], false};
-      if (m.params.gradient_step > 0.0 && m.on_rim(k, r.feature)) {
+      best = {sign * r.distance, r.closest, m.bounding_normal[k], false, r.triangle};
+      if (m.params.cap_step > 0.0 && m.on_rim(k, r.feature)) {
         // Only a cap point nearer than the bounding one is taken: a search that wanders
         // twice as far is given up.
-        if (const auto cap = m.onto_level_set(p, std::max(r.distance, m.params.gradient_step), 2.0 * r.distance)) {
+        if (const auto cap = m.onto_level_set(p, std::max(r.distance, m.params.cap_step), 2.0 * r.distance)) {
           const double d = norm(cap->first - p);
-          if (d < r.distance) best = {sign * d, cap->first, cap->second, true};
+          if (d < r.distance) best = {sign * d, cap->first, cap->second, true, r.triangle};
         }
       }
     }
   }
-  if (plate && plate->signed_distance < best.signed_distance) best = *plate;
+  if (plate && plate->signed_distance < best.signed_distance) {
+    const int32_t nearest_bounding = best.bounding_triangle;
+    best = *plate;
+    best.bounding_triangle = nearest_bounding;
+  }
   return best;
 }
 

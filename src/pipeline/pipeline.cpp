@@ -633,7 +633,7 @@ class PipelineRun {
   void winding_solid() {
     WindingSolidParams params;
     params.sheet_half_thickness = options_.sheet_half_thickness_edges * stats_.finest_edge_length;
-    params.gradient_step = 0.25 * stats_.finest_edge_length;
+    params.cap_step = 0.25 * stats_.finest_edge_length;
     solid_ = std::make_shared<const WindingSolid>(hull_, params);
     result_.solid = solid_;
     const WindingSolidStats s = solid_->stats();
@@ -844,7 +844,8 @@ class PipelineRun {
     auto hints = std::make_shared<const TriangleHints>(n);
     constraints.target = [this, hints](int32_t v, const Vec3& p) {
       if (solid_) {
-        const SolidTarget target = solid_->nearest_point(p);
+        const SolidTarget target = solid_->nearest_point(p, hints->get(v));
+        hints->set(v, target.bounding_triangle);
         return ConstraintPoint{target.closest, target.normal};
       }
       const NearestResult nearest = hull_distance_->closest(p, hints->get(v));

@@ -184,6 +184,58 @@ TEST(WindingNumbers, SecondOrderFarField) {
   EXPECT_LT(error[1], 1e-5);
 }
 
+// The gradient beside the value: the same value bits as fast_region, and the central
+// differences of the sum, exact (beta 0) and hierarchical (a far triangle alone; two boxes with
+// far and near nodes, where a difference that straddles a node's change from far to near, seen
+// as two step sizes disagreeing, is not compared).
+TEST(WindingNumbers, GradientMatchesDifferences) {
+  const auto differences = [](const WindingNumbers& w, const Vec3& p, double beta, double h) {
+    Vec3 g;
+    for (int axis = 0; axis < 3; ++axis) {
+      Vec3 e;
+      e[axis] = h;
+      g[axis] = (w.fast_region(p + e, 1, beta) - w.fast_region(p - e, 1, beta)) / (2.0 * h);
+    }
+    return g;
+  };
+  BoundaryModel one;
+  one.vertices = {{0.0, 0.0, 0.0}, {1.0, 0.1, 0.0}, {0.3, 0.9, 0.2}};
+  one.triangles = {{0, 1, 2}};
+  one.triangle_regions = {{1, 0}};
+  one.source = "one triangle";
+  WindingParams far_params;
+  far_params.beta = 1.5;
+  const WindingNumbers triangle(one, far_params);
+  for (const double beta : {0.0, 1.5}) {
+    for (const Vec3& p : {Vec3{0.3, 0.2, 0.5}, Vec3{0.3, 0.2, -0.05}, Vec3{2.0, 3.0, 1.0}, Vec3{-4.0, 1.0, 6.0}}) {
+      Vec3 g;
+      ASSERT_EQ(triangle.fast_region_gradient(p, 1, beta, g), triangle.fast_region(p, 1, beta));
+      const Vec3 expected = differences(triangle, p, beta, 1e-6);
+      EXPECT_LT(norm(g - expected), 1e-6 * (1.0 + norm(expected))) << beta << " " << p.x;
+      EXPECT_GT(norm(g), 0.0);
+    }
+  }
+  const BoundaryModel m = two_boxes();
+  WindingParams params;
+  params.max_leaf_triangles = 2;
+  const WindingNumbers boxes(m, params);
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> coordinate(-1.0, 3.0);
+  int compared = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 p{coordinate(random), coordinate(random), coordinate(random)};
+    for (const double beta : {0.0, 2.0, 4.0}) {
+      Vec3 g;
+      ASSERT_EQ(boxes.fast_region_gradient(p, 1, beta, g), boxes.fast_region(p, 1, beta));
+      const Vec3 coarse = differences(boxes, p, beta, 2e-6), fine = differences(boxes, p, beta, 1e-6);
+      if (norm(coarse - fine) > 1e-5 * (1.0 + norm(fine))) continue;
+      ++compared;
+      EXPECT_LT(norm(g - fine), 1e-5 * (1.0 + norm(fine))) << i << " " << beta;
+    }
+  }
+  EXPECT_GT(compared, 850);
+}
+
 // One region's winding number alone is fast()'s value for it, to the bit, at any beta (exact
 // at beta 0), on two boxes with three region slots; no such slot is refused.
 TEST(WindingNumbers, OneRegionIsItsSlotOfAll) {

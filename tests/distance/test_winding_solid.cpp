@@ -93,7 +93,7 @@ TEST(WindingSolid, ClosedSphereBoundsItsBall) {
 TEST(WindingSolid, HoleGetsACapNotItsRim) {
   const BoundaryModel m = sphere({}, 1.0, 36, 72, {0.0, 0.0, 1.0}, 0.35);
   WindingSolidParams params;
-  params.gradient_step = 0.01;
+  params.cap_step = 0.01;
   const WindingSolid solid(m, params);
   EXPECT_EQ(count(solid.roles(), TriangleRole::bounding), static_cast<int>(m.triangles.size()));
   EXPECT_GT(solid.stats().open_edges, 20);
