@@ -45,6 +45,9 @@ struct FidelityParams {
   // false: only input -> mesh is measured (mesh_to_input stays zero), for a caller that asks
   // about the input's coverage alone.
   bool measure_mesh_to_input = true;
+  // false: only mesh -> input (input_to_mesh stays zero, none listed far), for a caller that
+  // has measured the other direction with the same parameters already.
+  bool measure_input_to_mesh = true;
 };
 
 struct OneSidedDistance {

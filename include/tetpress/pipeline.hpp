@@ -5,12 +5,14 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "tetpress/boundary_model.hpp"
 #include "tetpress/compress.hpp"
 #include "tetpress/dmesh.hpp"
+#include "tetpress/fidelity.hpp"
 #include "tetpress/improve.hpp"
 #include "tetpress/sizing.hpp"
 #include "tetpress/tet_mesh.hpp"
@@ -198,6 +200,10 @@ struct PipelineResult {
   // does); and the solid, whose separates() tells them apart point by point.
   std::vector<uint8_t> crossing_triangles;
   std::shared_ptr<const WindingSolid> solid;
+  // The focus check's input -> solid-surface distance (measure_solid_surface_fidelity with the
+  // default FidelityParams, one way) where it measured this mesh and found nothing to focus on;
+  // the report takes it instead of measuring it again. Empty elsewhere.
+  std::optional<OneSidedDistance> solid_input_to_mesh;
   PipelineStats stats;
 };
 

@@ -556,7 +556,9 @@ FidelityReport measure_fidelity_report(const BoundaryModel& input, const Boundar
   const double diagonal = report.global.diagonal;
   const double spacing = params.spacing_fraction * diagonal;
   const double tolerance = params.tolerance_fraction * diagonal;
-  const Target to_mesh(surface, pairs, params.shared_searches);
+  // With both directions, the first half of the progress is mesh -> input.
+  const double first_share = params.measure_input_to_mesh ? 0.5 : 1.0;
+  const double second_from = params.measure_mesh_to_input ? 0.5 : 0.0;
   OneSidedResult mesh_to_input;
   mesh_to_input.per_pair.assign(pairs.size(), OneSidedDistance{});
   if (params.measure_mesh_to_input) {
@@ -564,19 +566,23 @@ FidelityReport measure_fidelity_report(const BoundaryModel& input, const Boundar
     mesh_to_input =
         sample_distances(surface, pairs, to_input, spacing, tolerance, params.refinement_budget, SampleFilter{}, kInf,
                          [&](double f) {
-                           if (params.progress) params.progress(0.5 * f);
+                           if (params.progress) params.progress(first_share * f);
                          });
   }
-  SampleFilter input_filter;
-  if (!params.filtered_input.empty()) {
-    if (!params.input_sample_counts) throw InvalidInput("fidelity: filtered_input without input_sample_counts");
-    input_filter = {&params.filtered_input, &params.input_sample_counts};
+  OneSidedResult input_to_mesh;
+  input_to_mesh.per_pair.assign(pairs.size(), OneSidedDistance{});
+  if (params.measure_input_to_mesh) {
+    SampleFilter input_filter;
+    if (!params.filtered_input.empty()) {
+      if (!params.input_sample_counts) throw InvalidInput("fidelity: filtered_input without input_sample_counts");
+      input_filter = {&params.filtered_input, &params.input_sample_counts};
+    }
+    const Target to_mesh(surface, pairs, params.shared_searches);
+    input_to_mesh = sample_distances(input, pairs, to_mesh, spacing, tolerance, params.refinement_budget, input_filter,
+                                     params.far_input_distance, [&](double f) {
+                                       if (params.progress) params.progress(second_from + (1.0 - second_from) * f);
+                                     });
   }
-  const OneSidedResult input_to_mesh =
-      sample_distances(input, pairs, to_mesh, spacing, tolerance, params.refinement_budget, input_filter,
-                       params.far_input_distance, [&](double f) {
-                         if (params.progress) params.progress(0.5 + 0.5 * f);
-                       });
   report.global.mesh_to_input = mesh_to_input.all;
   report.global.input_to_mesh = input_to_mesh.all;
   report.global.far_input_triangles = input_to_mesh.far;

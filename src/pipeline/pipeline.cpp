@@ -1042,6 +1042,7 @@ class PipelineRun {
     result_.mesh = TetMesh{};
     result_.marked.clear();
     result_.arrived.clear();
+    result_.solid_input_to_mesh.reset();
   }
 
   // MeshOptions::focus_levels, after a full run on a winding solid: where the solid's surface is
@@ -1059,7 +1060,10 @@ class PipelineRun {
                                                              result_.crossing_triangles, solid_.get(),
                                                              mesh_boundary(result_.mesh), params);
     stats_.focus_first_input_to_mesh = fidelity.input_to_mesh.max;
-    if (fidelity.far_input_triangles.empty()) return false;
+    if (fidelity.far_input_triangles.empty()) {
+      result_.solid_input_to_mesh = fidelity.input_to_mesh;
+      return false;
+    }
     std::vector<double> focused(model_.triangles.size(), 1.0);
     for (const int32_t t : fidelity.far_input_triangles) focused[static_cast<std::size_t>(t)] = 0.0;
     focus_ = distance_->minima(std::move(focused));

@@ -156,7 +156,9 @@ std::string sphere_obj(double radius, double x0, int before, int rings) {
 
 // Two overlapping spheres in one file, meshed as their union: the parts of each inside the
 // other lie deep inside the solid, so the distance from the whole input to the mesh says little;
-// the report and the summary also give it against the input without those triangles.
+// the report and the summary also give it against the input without those triangles. Its input
+// -> solid-surface figure is the pipeline's focus check's (nothing far: no focus), the same
+// as the report measures itself without that check (--focus-levels 0).
 TEST(MeshCommand, SelfIntersectingUnionIsMeasuredAgainstTheSolidsSurface) {
   const ScratchDir dir("union");
   constexpr int kRings = 16;
@@ -182,6 +184,19 @@ TEST(MeshCommand, SelfIntersectingUnionIsMeasuredAgainstTheSolidsSurface) {
   EXPECT_GT(report["fidelity"]["input_to_mesh"]["max"].get<double>(), 0.3);
   EXPECT_LT(solid["input_to_mesh"]["max"].get<double>(), 2.0 * edge);
   EXPECT_LT(solid["hausdorff_over_finest_edge"].get<double>(), 2.0);
+  EXPECT_EQ(report["winding_solid"]["focus_triangles"].get<int64_t>(), 0);
+  const auto unfocused_path = dir.file("unfocused.json");
+  const ProcessResult unfocused =
+      run_tetpress({input.string(), "-o", dir.file("unfocused.msh").string(), "-e", "5%", "--allow-self-intersections",
+                    "--focus-levels", "0", "--report", unfocused_path.string()});
+  ASSERT_EQ(unfocused.exit_status, 0) << unfocused.err;
+  const nlohmann::json again = nlohmann::json::parse(slurp(unfocused_path));
+  EXPECT_EQ(again["quality"]["tets"], report["quality"]["tets"]);
+  EXPECT_TRUE(report["seconds"].contains("focus check"));
+  EXPECT_FALSE(again["seconds"].contains("focus check"));
+  for (const char* key : {"max", "mean", "samples"})
+    EXPECT_EQ(again["fidelity"]["solid_surface"]["input_to_mesh"][key], solid["input_to_mesh"][key]) << key;
+  EXPECT_EQ(again["fidelity"]["solid_surface"]["mesh_to_input"], solid["mesh_to_input"]);
 }
 
 // A region far smaller than the finest edge inside another gets no tet: no part is lost

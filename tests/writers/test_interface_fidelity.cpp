@@ -377,7 +377,17 @@ TEST(InterfaceFidelity, FarInputTrianglesAreListed) {
   EXPECT_EQ(one_way.mesh_to_input.samples, 0);
   EXPECT_EQ(one_way.mesh_to_input.max, 0.0);
   EXPECT_GT(both.mesh_to_input.samples, 0);
+  // Mesh -> input alone: its figures as with both, input -> mesh not measured, none listed.
   far.measure_mesh_to_input = true;
+  far.measure_input_to_mesh = false;
+  const Fidelity other_way = measure_fidelity(input, mesh, far);
+  EXPECT_EQ(other_way.mesh_to_input.max, both.mesh_to_input.max);
+  EXPECT_EQ(other_way.mesh_to_input.mean, both.mesh_to_input.mean);
+  EXPECT_EQ(other_way.mesh_to_input.samples, both.mesh_to_input.samples);
+  EXPECT_EQ(other_way.input_to_mesh.samples, 0);
+  EXPECT_EQ(other_way.input_to_mesh.max, 0.0);
+  EXPECT_TRUE(other_way.far_input_triangles.empty());
+  far.measure_input_to_mesh = true;
   far.far_input_distance = 0.51;  // the wall's farthest points lie at 0.5
   EXPECT_TRUE(measure_fidelity(input, mesh, far).far_input_triangles.empty());
   far.far_input_distance = 0.2;
