@@ -18,6 +18,16 @@
 namespace tetpress {
 namespace {
 
+// True when every triangle of both models lies between the same two regions (unordered).
+bool one_region_pair(const BoundaryModel& a, const BoundaryModel& b) {
+  const auto key = [](const RegionPair& p) { return std::pair{std::min(p.from, p.to), std::max(p.from, p.to)}; };
+  if (a.triangle_regions.empty()) return false;
+  const auto first = key(a.triangle_regions.front());
+  const auto same = [&](const RegionPair& p) { return key(p) == first; };
+  return std::all_of(a.triangle_regions.begin(), a.triangle_regions.end(), same) &&
+         std::all_of(b.triangle_regions.begin(), b.triangle_regions.end(), same);
+}
+
 PipelineStage parse_stage(const std::string& name) {
   if (name == "grid") return PipelineStage::grid;
   if (name == "dmesh") return PipelineStage::dmesh;
@@ -368,7 +378,21 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
     const double share = level.internal_triangles > 0 ? 0.5 : 1.0;
     FidelityParams params;
     if (progress) params.progress = [&](double fraction) { progress(stage, share * fraction); };
+    // Where the solid's surface is the whole input (no triangle inside the solid or crossing
+    // another) between one pair of regions, the pipeline's focus check measured the whole
+    // input -> mesh already, by the same call: its figures are the global and the pair's.
+    const std::optional<OneSidedDistance>& checked = level.result.solid_input_to_mesh;
+    const std::vector<uint8_t>& crossing = level.result.crossing_triangles;
+    const bool whole_checked = checked && level.internal_triangles == 0 &&
+                               std::find(crossing.begin(), crossing.end(), uint8_t{1}) == crossing.end() &&
+                               one_region_pair(model_, surface);
+    params.measure_input_to_mesh = !whole_checked;
     level.fidelity = measure_fidelity_report(model_, surface, params);
+    if (whole_checked) {
+      level.fidelity.global.input_to_mesh = *checked;
+      for (PairFidelity& pair : level.fidelity.pairs)
+        if (pair.measured()) pair.input_to_mesh = *checked;
+    }
     if (level.internal_triangles > 0) {
       // The solid's surface: the triangles not inside it, point by point where a triangle
       // crosses another (its role may change along it): cow -e 1%: input to mesh 1.04 finest

@@ -295,6 +295,33 @@ TEST(MeshDirtyInput, FocusOpensANarrowSlot) {
   EXPECT_GT(plain["total_volume"].get<double>(), 1.01 * volume);
 }
 
+// An open block with a slot wide enough to stay open (0.4 at -e 8%): nothing to focus on, so
+// the report's input -> mesh is the focus check's; the report is the one measured without
+// that check (--focus-levels 0), to the last digit.
+TEST(MeshDirtyInput, ReportTakesTheFocusChecksMeasure) {
+  const ScratchDir dir("wide-slot");
+  const std::string input = dir.file("slot.obj").string();
+  const ProcessResult made =
+      run_process("/usr/bin/python3", std::vector<std::string>{std::string(TETPRESS_SOURCE_DIR) + "/bench/dirty/make_slot.py",
+                                                               input, "--width", "0.4", "--open"});
+  ASSERT_EQ(made.exit_status, 0) << made.err;
+  const auto report_of = [&](const std::string& focus_levels) {
+    const auto report_path = dir.file("slot" + focus_levels + ".json");
+    const ProcessResult run =
+        run_tetpress({input, "-e", "8%", "--allow-open", "--focus-levels", focus_levels, "-o",
+                      dir.file("slot" + focus_levels + ".msh").string(), "--report", report_path.string(), "-q"});
+    EXPECT_EQ(run.exit_status, 0) << run.err;
+    return nlohmann::json::parse(slurp(report_path));
+  };
+  const nlohmann::json checked = report_of("3"), unchecked = report_of("0");
+  EXPECT_EQ(checked["winding_solid"]["focus_triangles"].get<int64_t>(), 0);
+  EXPECT_TRUE(checked["seconds"].contains("focus check"));
+  EXPECT_FALSE(unchecked["seconds"].contains("focus check"));
+  EXPECT_EQ(checked["quality"]["tets"], unchecked["quality"]["tets"]);
+  EXPECT_GT(checked["fidelity"]["input_to_mesh"]["samples"].get<int64_t>(), 0);
+  EXPECT_EQ(checked["fidelity"], unchecked["fidelity"]);
+}
+
 TEST(MeshDirtyInput, CowIsRefusedWithAClearMessage) {
   const ScratchDir dir("cow");
   const auto out = dir.file("cow.msh");
