@@ -55,6 +55,11 @@ constexpr Vec3 triangle_area_vector(const Vec3& a, const Vec3& b, const Vec3& c)
   return cross(b - a, c - a);
 }
 
+// The length of the longest side of triangle (a, b, c).
+inline double longest_side(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
+}
+
 // Six times the signed volume of tetrahedron (a, b, c, d); positive when d lies on the side
 // of triangle (a, b, c) that its right-hand-rule normal points to: det(b-a, c-a, d-a).
 constexpr double signed_volume6(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {

@@ -107,8 +107,7 @@ double side_mean(const WindingNumbers& winding, const BoundaryModel& surface, st
   const Vec3 area = triangle_area_vector(a, b, c);
   const double len = norm(area);
   if (!(len > 0.0)) return 0.5;  // no sides: as a closed surface's triangle
-  const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
-  const Vec3 offset = (1e-4 * longest / len) * area;
+  const Vec3 offset = (1e-4 * longest_side(a, b, c) / len) * area;
   const Vec3 centroid = (a + b + c) / 3.0;
   // Across the triangle w jumps by 1 (its own solid angle goes from -2 pi to 2 pi), so the
   // mean of the two sides is the inner side's value less 1/2, up to O(offset).

@@ -625,8 +625,7 @@ Fidelity measure_solid_surface_fidelity(const BoundaryModel& input, const std::v
     const Vec3& a = solid_surface.vertices[static_cast<std::size_t>(tri[0])];
     const Vec3& b = solid_surface.vertices[static_cast<std::size_t>(tri[1])];
     const Vec3& c = solid_surface.vertices[static_cast<std::size_t>(tri[2])];
-    const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
-    return solid->separates(p, normalized(triangle_area_vector(a, b, c)), 1e-4 * longest);
+    return solid->separates(p, normalized(triangle_area_vector(a, b, c)), 1e-4 * longest_side(a, b, c));
   };
   Fidelity fidelity = measure_fidelity(solid_surface, surface, params);
   for (int32_t& t : fidelity.far_input_triangles) t = input_index[static_cast<std::size_t>(t)];

@@ -933,7 +933,7 @@ class PipelineRun {
     const Vec3& a = x[static_cast<std::size_t>(f[0])];
     const Vec3& b = x[static_cast<std::size_t>(f[1])];
     const Vec3& c = x[static_cast<std::size_t>(f[2])];
-    return std::max({norm(b - a), norm(c - b), norm(a - c)});
+    return longest_side(a, b, c);
   }
 
   // Mesh to input: each boundary face's corners and the inner points of its barycentric grid
