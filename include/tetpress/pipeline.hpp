@@ -122,11 +122,11 @@ struct MeshOptions {
   // the stages from the grid on run once more. Where the first mesh is that close everywhere
   // it is the result, as without. 0: off. With both flags: beast -e 1%, whose slot 0.23
   // finest edges wide the feature levels leave filled, 1.18 -> 0.81 finest edges, 244,417 ->
-  // 312,172 tets, 26.02 -> 26.03 degrees, 4.5 -> 9.7 s; ogre -l 13, thin voids inside,
-  // 3.83 -> 1.36 finest edges, 434,371 -> 802,298 tets, 26.02 -> 25.24 degrees, 13.6 -> 51 s
-  // (the improvement's targets near the holes' rims); -l 14 4.94 -> 2.05, 25.12 -> 26.14
-  // degrees, 13.6 -> 117 s. Reach 1 or 0.5: beast 0.85 / 0.93, ogre no faster. Three focused
-  // passes on ogre -l 13: 1.37 -> 1.19 -> 1.16, 5.2M tets, 379 s.
+  // 312,172 tets, 26.02 -> 26.03 degrees, 4.5 -> 9.6 s; ogre -l 13, thin voids inside,
+  // 3.82 -> 1.37 finest edges, 434,275 -> 799,018 tets, 26.02 -> 25.57 degrees, 12.7 -> 36.8 s
+  // (the improvement's targets near the holes' rims); -l 14 4.94 -> 2.05, 25.55 -> 26.04
+  // degrees, 12.4 -> 38.9 s. Reach 1 or 0.5 (an earlier binary): beast 0.85 / 0.93, ogre no
+  // faster. Three focused passes on ogre -l 13: 1.37 -> 1.19 -> 1.16, 5.2M tets, 379 s.
   int focus_levels = 3;
   double focus_distance_edges = 1.0;
   double focus_reach_edges = 2.0;
