@@ -33,6 +33,8 @@ struct WindingNumbers::Impl {
 
   template <class Far, class Leaf>
   void traverse(const Vec3& p, double beta, Far&& far, Leaf&& leaf) const;
+  template <bool kGradient>
+  double region_sum(const Vec3& p, int32_t region, double beta, Vec3* gradient) const;
 
   void add_exact(const Vec3& p, int32_t b, int32_t e, std::span<double> w) const {
     for (int32_t i = b; i < e; ++i) {
@@ -261,79 +263,53 @@ void WindingNumbers::fast(const Vec3& p, std::span<double> w, double beta) const
   for (double& x : w) x *= 0.25 * std::numbers::inv_pi;
 }
 
-double WindingNumbers::fast_region(const Vec3& p, int32_t region, double beta) const {
-  const Impl& m = *impl_;
-  if (region < 0 || region >= m.slots)
-    throw InvalidInput("winding numbers: no region slot " + std::to_string(region));
-  if (beta <= 0.0 || m.first_child.empty()) {
-    std::vector<double> w(static_cast<std::size_t>(m.slots));
-    exact(p, w);
-    return w[static_cast<std::size_t>(region)];
-  }
-  // The same terms in the same order as fast() adds into w[region].
-  double sum = 0.0;
-  const auto slots = static_cast<std::size_t>(m.slots);
-  const auto r = static_cast<std::size_t>(region);
-  m.traverse(
-      p, beta,
-      [&](std::size_t k, const Vec3& d, const FarPowers& f) {
-        const std::size_t at = k * slots + r;
-        sum += far_field(m.dipole[at], m.moment[at], m.moment2[at], d, f);
-      },
-      [&](int32_t b, int32_t e) {
-        for (int32_t i = b; i < e; ++i) {
-          const RegionPair& pair = m.regions[static_cast<std::size_t>(i)];
-          if (pair.from != region && pair.to != region) continue;
-          const auto& c = m.corners[static_cast<std::size_t>(i)];
-          const double om = solid_angle(p, c[0], c[1], c[2]);
-          if (pair.from == region) sum += om;
-          if (pair.to == region) sum -= om;
-        }
-      });
-  return sum * (0.25 * std::numbers::inv_pi);
-}
-
-double WindingNumbers::fast_region_gradient(const Vec3& p, int32_t region, double beta, Vec3& gradient) const {
-  const Impl& m = *impl_;
-  if (region < 0 || region >= m.slots)
-    throw InvalidInput("winding numbers: no region slot " + std::to_string(region));
-  // fast_region's terms in its order, each with its gradient; at beta <= 0 (or without a
-  // tree) every triangle exactly, in the order exact() adds them.
+// One region's sum, and with kGradient its gradient in `gradient`: the far nodes' expansions
+// and the near triangles' solid angles in fast()'s order (at beta <= 0, or without a tree,
+// every triangle in exact()'s order), so that the value has fast()'s bits for that slot.
+template <bool kGradient>
+double WindingNumbers::Impl::region_sum(const Vec3& p, int32_t region, double beta, Vec3* gradient) const {
+  if (region < 0 || region >= slots) throw InvalidInput("winding numbers: no region slot " + std::to_string(region));
   double sum = 0.0;
   Vec3 g;
   const auto leaf = [&](int32_t b, int32_t e) {
     for (int32_t i = b; i < e; ++i) {
-      const RegionPair& pair = m.regions[static_cast<std::size_t>(i)];
+      const RegionPair& pair = regions[static_cast<std::size_t>(i)];
       if (pair.from != region && pair.to != region) continue;
-      const auto& c = m.corners[static_cast<std::size_t>(i)];
+      const auto& c = corners[static_cast<std::size_t>(i)];
       const double om = solid_angle(p, c[0], c[1], c[2]);
-      const Vec3 dom = solid_angle_gradient(p, c[0], c[1], c[2]);
-      if (pair.from == region) {
-        sum += om;
-        g += dom;
-      }
-      if (pair.to == region) {
-        sum -= om;
-        g -= dom;
+      if (pair.from == region) sum += om;
+      if (pair.to == region) sum -= om;
+      if constexpr (kGradient) {
+        const Vec3 dom = solid_angle_gradient(p, c[0], c[1], c[2]);
+        if (pair.from == region) g += dom;
+        if (pair.to == region) g -= dom;
       }
     }
   };
-  if (beta <= 0.0 || m.first_child.empty()) {
-    leaf(0, static_cast<int32_t>(m.corners.size()));
+  if (beta <= 0.0 || first_child.empty()) {
+    leaf(0, static_cast<int32_t>(corners.size()));
   } else {
-    const auto slots = static_cast<std::size_t>(m.slots);
+    const auto n = static_cast<std::size_t>(slots);
     const auto r = static_cast<std::size_t>(region);
-    m.traverse(
+    traverse(
         p, beta,
         [&](std::size_t k, const Vec3& d, const FarPowers& f) {
-          const std::size_t at = k * slots + r;
-          sum += far_field(m.dipole[at], m.moment[at], m.moment2[at], d, f);
-          g -= far_field_gradient(m.dipole[at], m.moment[at], m.moment2[at], d, f);
+          const std::size_t at = k * n + r;
+          sum += far_field(dipole[at], moment[at], moment2[at], d, f);
+          if constexpr (kGradient) g -= far_field_gradient(dipole[at], moment[at], moment2[at], d, f);
         },
         leaf);
   }
-  gradient = (0.25 * std::numbers::inv_pi) * g;
+  if constexpr (kGradient) *gradient = (0.25 * std::numbers::inv_pi) * g;
   return sum * (0.25 * std::numbers::inv_pi);
+}
+
+double WindingNumbers::fast_region(const Vec3& p, int32_t region, double beta) const {
+  return impl_->region_sum<false>(p, region, beta, nullptr);
+}
+
+double WindingNumbers::fast_region_gradient(const Vec3& p, int32_t region, double beta, Vec3& gradient) const {
+  return impl_->region_sum<true>(p, region, beta, &gradient);
 }
 
 namespace {
