@@ -186,8 +186,10 @@ struct WindingSolid::Impl {
   // level set Newton's steps shrink it, so the level set is out of reach from here (a step
   // crossed the input surface, where w jumps by 1, or the field is too flat). The point before
   // that step is taken when it is within 1e-3, as after the last step. On ogre -e 1% 72% of
-  // the searches failed, most after all 8 steps. A step that takes the search farther than `reach` from p ends it too (the caller takes no
-  // point that far).
+  // the searches failed, most after all 8 steps. A step that takes the search farther than
+  // `reach` from p ends it too (the caller takes no point that far). The normal is that of the
+  // gradient found; central differences of a quarter finest edge for it instead (the field
+  // averaged) gave ogre -l 15 22.99 / 134.02 degrees against 23.82 / 132.29.
   std::optional<std::pair<Vec3, Vec3>> onto_level_set(const Vec3& p, double max_step, double reach) const {
     Vec3 q = p, previous_q;
     Vec3 previous_g;

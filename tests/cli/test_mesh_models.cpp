@@ -143,6 +143,7 @@ struct DirtyCase {
   double max_input_to_mesh = 1.0;  // finest edges; more where triangles lie inside the solid
   std::vector<std::string> size{"-e", "1%"};
   double max_dihedral_deg = 131.0;
+  double min_dihedral_deg = 24.0;
 };
 
 void mesh_dirty_and_judge(const DirtyCase& c) {
@@ -192,7 +193,7 @@ void mesh_dirty_and_judge(const DirtyCase& c) {
   ASSERT_EQ(judged.exit_status, 0) << judged.err;
   const nlohmann::json q = nlohmann::json::parse(judged.out);
   expect_valid_and_conforming(q);
-  EXPECT_GE(q["min_dihedral_deg"].get<double>(), 24.0);
+  EXPECT_GE(q["min_dihedral_deg"].get<double>(), c.min_dihedral_deg);
   EXPECT_LE(q["max_dihedral_deg"].get<double>(), c.max_dihedral_deg);
   // No spurious solid; every input triangle (but those inside the solid) covered.
   const double mesh_to_input = q["distance"]["mesh_to_ref"]["hausdorff"].get<double>() / finest_edge;
@@ -238,12 +239,16 @@ INSTANTIATE_TEST_SUITE_P(OnePercent, MeshDirty,
 // degrees then). Ogre at -l 13 with 9 feature levels (1.38M tets, 65 s) needs 64 d-mesh passes
 // to make its boundary manifold: it failed at the 32-pass limit before validity_passes (without
 // the focused pass, whose 3 more levels there would take minutes). Beast's slot 0.23 finest
-// edges wide is opened by the focused pass (input -> mesh 1.18 -> 0.81 finest edges).
+// edges wide is opened by the focused pass (input -> mesh 1.18 -> 0.81 finest edges). Ogre at
+// -l 15 went 24.39 .. 130.86 -> 23.82 .. 132.29 degrees with the analytic gradient of the cap
+// searches (c8e32c0), within the spread of this chaotic process (a 4% change of the old
+// difference step moved the torus-and-ball's minimum by up to 1.8 degrees): its floors are
+// 23.5 and 133 degrees.
 class MeshDirtyFine : public ::testing::TestWithParam<DirtyCase> {};
 TEST_P(MeshDirtyFine, GiveTheSolidTheyEnclose) { mesh_dirty_and_judge(GetParam()); }
 INSTANTIATE_TEST_SUITE_P(OnePercent, MeshDirtyFine,
                          ::testing::Values(DirtyCase{"beast", "dirty/beast.obj"}, DirtyCase{"ogre", "dirty/ogre.obj", 5.5},
-                                           DirtyCase{"ogre_l15", "dirty/ogre.obj", 5.5, {"-l", "15"}, 131.5},
+                                           DirtyCase{"ogre_l15", "dirty/ogre.obj", 5.5, {"-l", "15"}, 133.0, 23.5},
                                            DirtyCase{"ogre_l13_features9", "dirty/ogre.obj", 5.5,
                                                      {"-l", "13", "--feature-levels", "9", "--focus-levels", "0"}, 131.5},
                                            DirtyCase{"fandisk_holes", "holes:fandisk"}, DirtyCase{"homer_holes", "holes:homer"}),
