@@ -168,12 +168,12 @@ struct WindingSolid::Impl {
     return w(p) >= 0.5;
   }
   // w at the set beta and its gradient (the hierarchical sum's terms differentiated: one
-  // traversal, where central differences took six). It replaced differences of a quarter finest
-  // edge (ogre -l 13 focused, with nearest_point's hint: 51.8 -> 37.6 s, the improvement 33.3 ->
-  // 21.9 s; -l 14 117 -> 39 s). Minimum angles moved
-  // within what a 4% change of that step moved them by (the own torus-and-ball -l 12 / 14:
-  // 25.82 / 26.01 degrees at 0.24, 26.08 / 25.79 at 0.25, 25.53 / 24.32 at 0.26; 25.11 / 25.38
-  // with the gradient; homer with 3 holes 28.04 / 28.19 / 28.17 and 28.04).
+  // traversal, where central differences took six). It replaced differences of a quarter
+  // finest edge (ogre -l 13 focused, with nearest_point's hint: 51.8 -> 37.6 s, the
+  // improvement 33.3 -> 21.9 s; -l 14 117 -> 39 s). Minimum angles moved about as much as a 4%
+  // change of that step moved them (the own torus-and-ball -l 12 / 14: 25.82 / 26.01 degrees
+  // at 0.24, 26.08 / 25.79 at 0.25, 25.53 / 24.32 at 0.26; 25.11 / 25.38 with the gradient;
+  // homer with 3 holes 28.04 / 28.19 / 28.17 and 28.04).
   double w_and_gradient(const Vec3& p, Vec3& g) const {
     if (!winding) {
       g = Vec3{};

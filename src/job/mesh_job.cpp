@@ -400,12 +400,11 @@ MeshJobLevel MeshJob::finish_level(PipelineResult&& result, double seconds, cons
       // Input -> mesh as the pipeline's focus check measured it where it did (the same call).
       FidelityParams solid_params = params;
       if (progress) solid_params.progress = [&](double fraction) { progress(stage, 0.5 + 0.5 * fraction); };
-      const std::optional<OneSidedDistance>& measured = level.result.solid_input_to_mesh;
-      solid_params.measure_input_to_mesh = !measured.has_value();
+      solid_params.measure_input_to_mesh = !checked.has_value();
       level.solid_fidelity =
-          measure_solid_surface_fidelity(model_, internal, level.result.crossing_triangles, level.result.solid.get(),
-                                         surface, solid_params, &level.pointwise_triangles);
-      if (measured) level.solid_fidelity.input_to_mesh = *measured;
+          measure_solid_surface_fidelity(model_, internal, crossing, level.result.solid.get(), surface, solid_params,
+                                         &level.pointwise_triangles);
+      if (checked) level.solid_fidelity.input_to_mesh = *checked;
     }
     level.lost = find_lost_parts(model_, level.result.mesh, level.result.stats.finest_edge_length);
     if (level.lost.lost > 0)
