@@ -3,6 +3,7 @@
 // dihedral angles, and agreement of tetpress's own report with the evaluator.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -325,6 +326,51 @@ TEST(MeshDirtyInput, ReportTakesTheFocusChecksMeasure) {
   EXPECT_EQ(checked["quality"]["tets"], unchecked["quality"]["tets"]);
   EXPECT_GT(checked["fidelity"]["input_to_mesh"]["samples"].get<int64_t>(), 0);
   EXPECT_EQ(checked["fidelity"], unchecked["fidelity"]);
+}
+
+// A model never tuned on, with three defects at once (bench/dirty/make_box_ellipsoid_fin.py): a
+// box whose faces are not welded (open edges all along its edges), an ellipsoid through one of
+// its faces with a hole, and a stray fin. Meshed as the union with the hole capped and the fin
+// a plate: valid, the solid's surface covered, no spurious solid, the volume the union's (the
+// box, the ellipsoid beyond it, the plate by Steiner's formula) within 1%. At -e 3%: 257,927
+// tets, 26.03 degrees, 0.75 / 0.75 finest edges, -0.39% in volume.
+TEST(MeshDirtyInput, UnweldedBoxWithEllipsoidAndFin) {
+  const ScratchDir dir("box-ellipsoid-fin");
+  const std::string input = dir.file("model.obj").string();
+  const std::string script = std::string(TETPRESS_SOURCE_DIR) + "/bench/dirty/make_box_ellipsoid_fin.py";
+  const ProcessResult made = run_process("/usr/bin/python3", std::vector<std::string>{script, input});
+  ASSERT_EQ(made.exit_status, 0) << made.err;
+  const auto out = dir.file("model.msh");
+  const auto report_path = dir.file("model.json");
+  const ProcessResult refused = run_tetpress({input, "-o", out.string(), "-q"});
+  EXPECT_EQ(refused.exit_status, 2);
+  EXPECT_NE(refused.err.find("--allow-"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const ProcessResult run = run_tetpress({input, "-e", "3%", "--allow-open", "--allow-self-intersections", "-o",
+                                          out.string(), "--report", report_path.string(), "-q"});
+  ASSERT_EQ(run.exit_status, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(report_path));
+  const double finest_edge = report["options"]["finest_edge_length"].get<double>();
+  EXPECT_GT(report["winding_solid"]["internal_triangles"].get<int64_t>(), 0);
+  EXPECT_EQ(report["winding_solid"]["sheet_triangles"].get<int64_t>(), 16);
+  const nlohmann::json& solid = report["fidelity"]["solid_surface"];
+  ASSERT_TRUE(solid.is_object());
+  EXPECT_LE(solid["input_to_mesh"]["max"].get<double>(), finest_edge);
+  const ProcessResult judged = run_process(TETPRESS_TETQUALITY, {out.string(), "--surface", input});
+  ASSERT_EQ(judged.exit_status, 0) << judged.err;
+  const nlohmann::json q = nlohmann::json::parse(judged.out);
+  expect_valid_and_conforming(q);
+  EXPECT_GE(q["min_dihedral_deg"].get<double>(), 24.0);
+  EXPECT_LE(q["max_dihedral_deg"].get<double>(), 131.0);
+  EXPECT_LE(q["distance"]["mesh_to_ref"]["hausdorff"].get<double>(), 5.0 * finest_edge);
+  // The plate's half thickness: MeshOptions::sheet_half_thickness_edges (0.75) finest edges.
+  char half_thickness[32];
+  std::snprintf(half_thickness, sizeof half_thickness, "%.17g", 0.75 * finest_edge);
+  const ProcessResult expected = run_process(
+      "/usr/bin/python3", std::vector<std::string>{script, dir.file("again.obj").string(), "--volume", half_thickness});
+  ASSERT_EQ(expected.exit_status, 0) << expected.err;
+  const double volume = std::stod(expected.out);
+  EXPECT_NEAR(q["total_volume"].get<double>(), volume, 0.01 * volume);
 }
 
 TEST(MeshDirtyInput, CowIsRefusedWithAClearMessage) {
