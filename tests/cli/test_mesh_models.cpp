@@ -147,6 +147,21 @@ struct DirtyCase {
   double min_dihedral_deg = 24.0;
 };
 
+// Runs one of the model generators of bench/dirty (a Python script) with these arguments.
+ProcessResult run_dirty_generator(const std::string& script, std::vector<std::string> args) {
+  args.insert(args.begin(), std::string(TETPRESS_SOURCE_DIR) + "/bench/dirty/" + script);
+  return run_process("/usr/bin/python3", args);
+}
+
+// Without the flags an open or self-intersecting model is refused in one line naming the flag
+// that accepts it, and `out` is not written.
+void expect_refused_naming_the_flag(const std::string& input, const std::filesystem::path& out) {
+  const ProcessResult refused = run_tetpress({input, "-o", out.string(), "-q"});
+  EXPECT_EQ(refused.exit_status, 2);
+  EXPECT_NE(refused.err.find("--allow-"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 void mesh_dirty_and_judge(const DirtyCase& c) {
   const ScratchDir dir("dirty");
   std::string input = data_dir + "/" + c.input;
@@ -155,17 +170,12 @@ void mesh_dirty_and_judge(const DirtyCase& c) {
     closed_original = data_dir + "/single/" + c.input.substr(6) + ".obj";
     input = dir.file("holed.obj").string();
     const ProcessResult cut =
-        run_process("/usr/bin/python3", std::vector<std::string>{std::string(TETPRESS_SOURCE_DIR) + "/bench/dirty/make_holes.py",
-                                                                 closed_original, input, "--holes", "3", "--diameter", "0.04"});
+        run_dirty_generator("make_holes.py", {closed_original, input, "--holes", "3", "--diameter", "0.04"});
     ASSERT_EQ(cut.exit_status, 0) << cut.err;
   }
   const auto out = dir.file("mesh.msh");
   const auto report_path = dir.file("report.json");
-  // Without the flags: refused in one line naming the flag that accepts the model.
-  const ProcessResult refused = run_tetpress({input, "-o", out.string(), "-q"});
-  EXPECT_EQ(refused.exit_status, 2);
-  EXPECT_NE(refused.err.find("--allow-"), std::string::npos) << refused.err;
-  EXPECT_FALSE(std::filesystem::exists(out));
+  expect_refused_naming_the_flag(input, out);
 
   std::vector<std::string> args{input, "-o", out.string(), "--report", report_path.string(), "-q",
                                 "--allow-open", "--allow-self-intersections"};
@@ -261,9 +271,7 @@ INSTANTIATE_TEST_SUITE_P(OnePercent, MeshDirtyFine,
 TEST(MeshDirtyInput, FocusOpensANarrowSlot) {
   const ScratchDir dir("slot");
   const std::string input = dir.file("slot.obj").string();
-  const ProcessResult made =
-      run_process("/usr/bin/python3", std::vector<std::string>{std::string(TETPRESS_SOURCE_DIR) + "/bench/dirty/make_slot.py",
-                                                               input, "--width", "0.1", "--open"});
+  const ProcessResult made = run_dirty_generator("make_slot.py", {input, "--width", "0.1", "--open"});
   ASSERT_EQ(made.exit_status, 0) << made.err;
   const auto mesh_and_judge = [&](const std::string& focus_levels) {
     const auto out = dir.file("slot" + focus_levels + ".msh");
@@ -307,9 +315,7 @@ TEST(MeshDirtyInput, FocusOpensANarrowSlot) {
 TEST(MeshDirtyInput, ReportTakesTheFocusChecksMeasure) {
   const ScratchDir dir("wide-slot");
   const std::string input = dir.file("slot.obj").string();
-  const ProcessResult made =
-      run_process("/usr/bin/python3", std::vector<std::string>{std::string(TETPRESS_SOURCE_DIR) + "/bench/dirty/make_slot.py",
-                                                               input, "--width", "0.4", "--open"});
+  const ProcessResult made = run_dirty_generator("make_slot.py", {input, "--width", "0.4", "--open"});
   ASSERT_EQ(made.exit_status, 0) << made.err;
   const auto report_of = [&](const std::string& focus_levels) {
     const auto report_path = dir.file("slot" + focus_levels + ".json");
@@ -337,15 +343,12 @@ TEST(MeshDirtyInput, ReportTakesTheFocusChecksMeasure) {
 TEST(MeshDirtyInput, UnweldedBoxWithEllipsoidAndFin) {
   const ScratchDir dir("box-ellipsoid-fin");
   const std::string input = dir.file("model.obj").string();
-  const std::string script = std::string(TETPRESS_SOURCE_DIR) + "/bench/dirty/make_box_ellipsoid_fin.py";
-  const ProcessResult made = run_process("/usr/bin/python3", std::vector<std::string>{script, input});
+  const std::string script = "make_box_ellipsoid_fin.py";
+  const ProcessResult made = run_dirty_generator(script, {input});
   ASSERT_EQ(made.exit_status, 0) << made.err;
   const auto out = dir.file("model.msh");
   const auto report_path = dir.file("model.json");
-  const ProcessResult refused = run_tetpress({input, "-o", out.string(), "-q"});
-  EXPECT_EQ(refused.exit_status, 2);
-  EXPECT_NE(refused.err.find("--allow-"), std::string::npos) << refused.err;
-  EXPECT_FALSE(std::filesystem::exists(out));
+  expect_refused_naming_the_flag(input, out);
   const ProcessResult run = run_tetpress({input, "-e", "3%", "--allow-open", "--allow-self-intersections", "-o",
                                           out.string(), "--report", report_path.string(), "-q"});
   ASSERT_EQ(run.exit_status, 0) << run.err;
@@ -366,8 +369,7 @@ TEST(MeshDirtyInput, UnweldedBoxWithEllipsoidAndFin) {
   // The plate's half thickness: MeshOptions::sheet_half_thickness_edges (0.75) finest edges.
   char half_thickness[32];
   std::snprintf(half_thickness, sizeof half_thickness, "%.17g", 0.75 * finest_edge);
-  const ProcessResult expected = run_process(
-      "/usr/bin/python3", std::vector<std::string>{script, dir.file("again.obj").string(), "--volume", half_thickness});
+  const ProcessResult expected = run_dirty_generator(script, {dir.file("again.obj").string(), "--volume", half_thickness});
   ASSERT_EQ(expected.exit_status, 0) << expected.err;
   const double volume = std::stod(expected.out);
   EXPECT_NEAR(q["total_volume"].get<double>(), volume, 0.01 * volume);

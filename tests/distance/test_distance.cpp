@@ -157,15 +157,21 @@ BoundaryModel two_boxes() {  // box 1 = [0,1]^3, box 2 = [1,2]x[0,1]^2, sharing 
   return out;
 }
 
-// The far field of one open triangle seen from distance D (the root node far): with the
-// second-order term its error falls as D^-5 (doubling D divides it by ~32; a first-order far
-// field gives ~16), and at D = 8 node radii it is far below 1e-3.
-TEST(WindingNumbers, SecondOrderFarField) {
+// One triangle, region 1 on its back (an open surface).
+BoundaryModel one_open_triangle() {
   BoundaryModel m;
   m.vertices = {{0.0, 0.0, 0.0}, {1.0, 0.1, 0.0}, {0.3, 0.9, 0.2}};
   m.triangles = {{0, 1, 2}};
   m.triangle_regions = {{1, 0}};
   m.source = "one triangle";
+  return m;
+}
+
+// The far field of one open triangle seen from distance D (the root node far): with the
+// second-order term its error falls as D^-5 (doubling D divides it by ~32; a first-order far
+// field gives ~16), and at D = 8 node radii it is far below 1e-3.
+TEST(WindingNumbers, SecondOrderFarField) {
+  const BoundaryModel m = one_open_triangle();
   WindingParams params;
   params.beta = 1.5;
   const WindingNumbers w(m, params);
@@ -198,14 +204,9 @@ TEST(WindingNumbers, GradientMatchesDifferences) {
     }
     return g;
   };
-  BoundaryModel one;
-  one.vertices = {{0.0, 0.0, 0.0}, {1.0, 0.1, 0.0}, {0.3, 0.9, 0.2}};
-  one.triangles = {{0, 1, 2}};
-  one.triangle_regions = {{1, 0}};
-  one.source = "one triangle";
   WindingParams far_params;
   far_params.beta = 1.5;
-  const WindingNumbers triangle(one, far_params);
+  const WindingNumbers triangle(one_open_triangle(), far_params);
   for (const double beta : {0.0, 1.5}) {
     for (const Vec3& p : {Vec3{0.3, 0.2, 0.5}, Vec3{0.3, 0.2, -0.05}, Vec3{2.0, 3.0, 1.0}, Vec3{-4.0, 1.0, 6.0}}) {
       Vec3 g;
